@@ -1,0 +1,1 @@
+"""The spec language: YAML source with positions, pydantic models, the checked intermediate form."""

@@ -1,0 +1,363 @@
+"""YAML with positions: plain data plus a map from each key path to its line and column.
+
+Every user file (spec, scenario) goes through here. The loader only composes YAML nodes
+with PyYAML's safe machinery and builds plain data itself, so no tag can construct a Python
+object; duplicate keys are errors; alias expansion is bounded so an alias bomb is refused
+quickly and in bounded memory.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from redcube.errors import Diagnostic, Location, SpecError
+
+MAX_FILE_BYTES = 2 * 1024 * 1024
+"""Files larger than this are refused before parsing (a spec is a few hundred lines)."""
+MAX_NODES = 200_000
+"""Nodes visited while expanding aliases; more is refused as an alias bomb."""
+
+Path_ = tuple[str | int, ...]
+
+_STANDARD_SCALARS = {
+    "tag:yaml.org,2002:str",
+    "tag:yaml.org,2002:int",
+    "tag:yaml.org,2002:float",
+    "tag:yaml.org,2002:bool",
+    "tag:yaml.org,2002:null",
+}
+_MAP = "tag:yaml.org,2002:map"
+_SEQ = "tag:yaml.org,2002:seq"
+_TIMESTAMP = "tag:yaml.org,2002:timestamp"
+
+
+@dataclass
+class LocatedDoc:
+    """Plain YAML data and where each piece of it stands in the file."""
+
+    data: Any
+    file: str
+    key_locations: dict[Path_, Location] = field(default_factory=dict)
+    value_locations: dict[Path_, Location] = field(default_factory=dict)
+
+    def locate(self, path: Sequence[str | int], *, key: bool = False) -> Location:
+        """The location of `path`, falling back to the nearest parent that exists."""
+        path = tuple(path)
+        while True:
+            table = self.key_locations if key else self.value_locations
+            if path in table:
+                return table[path]
+            if path in self.value_locations:
+                return self.value_locations[path]
+            if not path:
+                return Location(self.file, 1, 1)
+            path = path[:-1]
+
+    def diag(
+        self,
+        path: Sequence[str | int],
+        message: str,
+        *,
+        key: bool = False,
+        hint: str | None = None,
+        severity: str = "error",
+    ) -> Diagnostic:
+        return Diagnostic(self.locate(path, key=key), message, severity, hint)
+
+
+def _loc(file: str, mark: Any) -> Location:
+    if mark is None:
+        return Location(file, 1, 1)
+    return Location(file, mark.line + 1, mark.column + 1)
+
+
+class _Builder:
+    def __init__(self, file: str) -> None:
+        self.file = file
+        self.doc = LocatedDoc(None, file)
+        self.errors: list[Diagnostic] = []
+        self.visited = 0
+        self.constructor = yaml.constructor.SafeConstructor()
+
+    def build(self, node: yaml.Node, path: Path_) -> Any:
+        self.visited += 1
+        if self.visited > MAX_NODES:
+            raise _TooBig
+        self.doc.value_locations.setdefault(path, _loc(self.file, node.start_mark))
+        if isinstance(node, yaml.MappingNode):
+            if node.tag != _MAP:
+                self._bad_tag(node)
+                return None
+            return self._mapping(node, path)
+        if isinstance(node, yaml.SequenceNode):
+            if node.tag != _SEQ:
+                self._bad_tag(node)
+                return None
+            return [self.build(item, path + (i,)) for i, item in enumerate(node.value)]
+        if node.tag == _TIMESTAMP:
+            return str(node.value)
+        if node.tag not in _STANDARD_SCALARS:
+            self._bad_tag(node)
+            return None
+        try:
+            return self.constructor.construct_object(node, deep=True)
+        except (yaml.YAMLError, ValueError, TypeError) as exc:
+            self.errors.append(
+                Diagnostic(_loc(self.file, node.start_mark), f"invalid scalar: {exc}")
+            )
+            return None
+
+    def _mapping(self, node: yaml.MappingNode, path: Path_) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key_node, value_node in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                self.errors.append(
+                    Diagnostic(
+                        _loc(self.file, key_node.start_mark),
+                        "merge keys ('<<') are not supported",
+                        hint="write the keys out, or use an alias for a whole value",
+                    )
+                )
+                continue
+            if not isinstance(key_node, yaml.ScalarNode) or key_node.tag not in _STANDARD_SCALARS:
+                self.errors.append(
+                    Diagnostic(_loc(self.file, key_node.start_mark), "a key must be a plain scalar")
+                )
+                continue
+            key = str(self.constructor.construct_object(key_node))
+            kpath = path + (key,)
+            kloc = _loc(self.file, key_node.start_mark)
+            if key in out:
+                first = self.doc.key_locations.get(kpath)
+                self.errors.append(
+                    Diagnostic(
+                        kloc,
+                        f"duplicate key '{key}'"
+                        + (f" (first defined at line {first.line})" if first else ""),
+                        hint="each key may appear once in a mapping; remove or rename one",
+                    )
+                )
+                continue
+            self.doc.key_locations[kpath] = kloc
+            out[key] = self.build(value_node, kpath)
+        return out
+
+    def _bad_tag(self, node: yaml.Node) -> None:
+        tag = node.tag
+        hint = "a spec is plain data: mappings, lists, strings, numbers, booleans"
+        if tag.startswith("tag:yaml.org,2002:python/"):
+            message = f"Python object tag '!!{tag[len('tag:yaml.org,2002:'):]}' is refused"
+        else:
+            message = f"unsupported YAML tag '{tag}'"
+        self.errors.append(Diagnostic(_loc(self.file, node.start_mark), message, hint=hint))
+
+
+class _TooBig(Exception):
+    pass
+
+
+def parse_yaml(text: str, file: str = "<string>") -> LocatedDoc:
+    """Parse one YAML document from text; raise SpecError with every problem found."""
+    if "\x00" in text:
+        raise SpecError([Diagnostic(Location(file, 1, 1), "file contains NUL bytes: not YAML")])
+    try:
+        nodes = list(yaml.compose_all(text, Loader=yaml.SafeLoader))
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        problem = exc.problem or exc.context or "invalid YAML"
+        hint = None
+        if "\\t" in problem or "'\\t'" in str(exc) or "tab" in problem:
+            hint = "YAML indentation must use spaces, not tabs"
+        raise SpecError([Diagnostic(_loc(file, mark), f"YAML syntax: {problem}", hint=hint)]) from None
+    except yaml.YAMLError as exc:
+        raise SpecError([Diagnostic(Location(file, 1, 1), f"YAML syntax: {exc}")]) from None
+    except RecursionError:
+        raise SpecError([Diagnostic(Location(file, 1, 1), "YAML nesting too deep")]) from None
+    if len(nodes) > 1:
+        raise SpecError(
+            [Diagnostic(_loc(file, nodes[1].start_mark), "more than one YAML document in the file")]
+        )
+    builder = _Builder(file)
+    if nodes and nodes[0] is not None:
+        try:
+            builder.doc.data = builder.build(nodes[0], ())
+        except _TooBig:
+            raise SpecError(
+                [
+                    Diagnostic(
+                        Location(file, 1, 1),
+                        f"document expands to more than {MAX_NODES} nodes (alias bomb?)",
+                        hint="aliases may be used, but not to multiply the document",
+                    )
+                ]
+            ) from None
+        except RecursionError:
+            raise SpecError([Diagnostic(Location(file, 1, 1), "YAML nesting too deep")]) from None
+    if builder.errors:
+        raise SpecError(builder.errors)
+    return builder.doc
+
+
+def load_yaml(path: str | Path, *, what: str = "spec") -> LocatedDoc:
+    """Read and parse a user file; a missing, unreadable, huge or non-UTF-8 file is a SpecError."""
+    path = Path(path)
+    name = str(path)
+    if not path.exists():
+        raise SpecError([Diagnostic(Location(name), f"{what} file not found")])
+    if not path.is_file():
+        raise SpecError([Diagnostic(Location(name), f"{what} path is not a file")])
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise SpecError(
+                [
+                    Diagnostic(
+                        Location(name),
+                        f"file is {size} bytes; {what} files are limited to {MAX_FILE_BYTES} bytes",
+                    )
+                ]
+            )
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise SpecError([Diagnostic(Location(name), f"cannot read {what} file: {exc.strerror}")]) from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise SpecError(
+            [Diagnostic(Location(name, line, col), "file is not UTF-8 text (binary?)")]
+        ) from None
+    doc = parse_yaml(text, name)
+    if doc.data is None:
+        raise SpecError(
+            [Diagnostic(Location(name, 1, 1), f"{what} file is empty", hint="see docs/spec-reference.md")]
+        )
+    return doc
+
+
+def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
+    """'did you mean …?' for a close candidate, or None."""
+    matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f"did you mean '{matches[0]}'?" if matches else None
+
+
+M = TypeVar("M", bound=BaseModel)
+
+
+def validate_model(model: type[M], doc: LocatedDoc, data: Any = None, base: Path_ = ()) -> M:
+    """Validate `data` (default: the whole doc) against a pydantic model; located SpecError."""
+    payload = doc.data if data is None else data
+    try:
+        return model.model_validate(payload)
+    except ValidationError as exc:
+        raise SpecError(pydantic_diagnostics(exc, doc, model, base)) from None
+
+
+def pydantic_diagnostics(
+    exc: ValidationError, doc: LocatedDoc, model: type[BaseModel], base: Path_ = ()
+) -> list[Diagnostic]:
+    out: list[Diagnostic] = []
+    seen: set[tuple[Location, str]] = set()
+    for err in exc.errors():
+        path, fields = _data_path(doc, base, err["loc"], model)
+        kind = err["type"]
+        hint = None
+        if kind == "extra_forbidden":
+            key = str(path[-1]) if path else "?"
+            message = f"unknown key '{key}'"
+            hint = did_you_mean(key, fields) or (
+                f"allowed keys: {', '.join(sorted(fields))}" if fields else None
+            )
+            location = doc.locate(path, key=True)
+        elif kind == "missing":
+            key = str(err["loc"][-1])
+            message = f"missing required key '{key}'"
+            location = doc.locate(path[:-1] if path and path[-1] == key else path)
+        else:
+            message = err["msg"]
+            if message.startswith("Value error, "):
+                message = message[len("Value error, ") :]
+            where = ".".join(str(p) for p in path if not isinstance(p, int))
+            if where and kind not in ("value_error", "assertion_error"):
+                message = f"{where.split('.')[-1]}: {message}"
+            location = doc.locate(path)
+        if (location, message) in seen:
+            continue
+        seen.add((location, message))
+        out.append(Diagnostic(location, message, hint=hint))
+    return out
+
+
+def _data_path(
+    doc: LocatedDoc, base: Path_, loc: tuple[Any, ...], model: type[BaseModel]
+) -> tuple[Path_, list[str]]:
+    """Map a pydantic error location onto a path in the data; also the allowed keys there."""
+    path: list[str | int] = list(base)
+    node: Any = doc.data
+    for b in base:
+        node = _child(node, b)
+    current: Any = model
+    fields: list[str] = _fields_of(current)
+    for item in loc:
+        child = _child(node, item)
+        if child is _MISSING and not isinstance(item, (int, str)):
+            continue
+        if child is _MISSING and isinstance(node, dict) and item not in node:
+            # Union member names and similar pydantic-only steps are not in the data.
+            if isinstance(item, str) and item not in fields and path and item != loc[-1]:
+                continue
+            path.append(item)
+            break
+        path.append(item)
+        node = child
+        current = _field_model(current, item)
+        fields = _fields_of(current)
+    return tuple(path), fields
+
+
+_MISSING = object()
+
+
+def _child(node: Any, item: Any) -> Any:
+    if isinstance(node, dict) and item in node:
+        return node[item]
+    if isinstance(node, list) and isinstance(item, int) and 0 <= item < len(node):
+        return node[item]
+    return _MISSING
+
+
+def _fields_of(model: Any) -> list[str]:
+    if isinstance(model, type) and issubclass(model, BaseModel):
+        return [f.alias or name for name, f in model.model_fields.items()]
+    return []
+
+
+def _field_model(model: Any, item: Any) -> Any:
+    import typing
+
+    if not (isinstance(model, type) and issubclass(model, BaseModel)):
+        if isinstance(model, tuple):  # dict value type
+            return model[1]
+        return None
+    info = None
+    for name, f in model.model_fields.items():
+        if item in (name, f.alias):
+            info = f
+    if info is None:
+        return None
+    ann = info.annotation
+    origin = typing.get_origin(ann)
+    args = typing.get_args(ann)
+    if origin is dict and len(args) == 2:
+        return ("dict", args[1])
+    if origin is list and args:
+        return ("list", args[0])
+    return ann
