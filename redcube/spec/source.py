@@ -46,6 +46,12 @@ class LocatedDoc:
     file: str
     key_locations: dict[Path_, Location] = field(default_factory=dict)
     value_locations: dict[Path_, Location] = field(default_factory=dict)
+    text: str = ""
+
+    def line_text(self, line: int) -> str:
+        """The source line `line` (1-based), '' when out of range."""
+        lines = self.text.splitlines()
+        return lines[line - 1] if 0 < line <= len(lines) else ""
 
     def locate(self, path: Sequence[str | int], *, key: bool = False) -> Location:
         """The location of `path`, falling back to the nearest parent that exists."""
@@ -185,6 +191,7 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedDoc:
             [Diagnostic(_loc(file, nodes[1].start_mark), "more than one YAML document in the file")]
         )
     builder = _Builder(file)
+    builder.doc.text = text
     if nodes and nodes[0] is not None:
         try:
             builder.doc.data = builder.build(nodes[0], ())

@@ -1,0 +1,1 @@
+"""Transition blocks of the shipped agents."""

@@ -1,0 +1,1 @@
+"""The reference agent a1: the red-cube picker's transition blocks."""

@@ -1,0 +1,121 @@
+"""Blocks of the control subsystem c1: the seed's Pick and Place data flow, in SE(3).
+
+Poses are `pinocchio.SE3`; `X_AB` is the pose of frame B in frame A (the spec's `T_A_B`).
+A motion is the relative displacement of the gripper, expressed in its current frame, that
+the virtual effector is to make: the gripper goes from `X_0E` to `X_0E * motion`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from redcube.blocks import transition_block
+
+
+def is_zero_motion(motion: pin.SE3) -> bool:
+    """The seed's "the motion is zero": exactly the identity (the regulator returns it so)."""
+    return bool(np.array_equal(motion.translation, np.zeros(3)) and np.array_equal(motion.rotation, np.eye(3)))
+
+
+@transition_block(
+    reads={"X_0E": "pose", "X_0C": "pose", "X_CG": "pose"},
+    writes={"X_EG": "pose"},
+    latex=r"{}^{E}_{G}T_c = \left({}^{0}_{E}T_c\right)^{-1}\,{}^{0}T_{C}\,{}^{C}_{G}T_c",
+)
+def object_in_gripper(X_0E: pin.SE3, X_0C: pin.SE3, X_CG: pin.SE3) -> dict[str, pin.SE3]:
+    """Pose of the object in the current gripper frame, from the camera's measurement."""
+    return {"X_EG": X_0E.actInv(X_0C * X_CG)}
+
+
+@transition_block(
+    reads={"X_0E": "pose", "X_0P": "pose"},
+    writes={"X_EP": "pose"},
+    latex=r"{}^{E}_{P}T_c = \left({}^{0}_{E}T_c\right)^{-1}\,{}^{0}T_{P}",
+)
+def container_in_gripper(X_0E: pin.SE3, X_0P: pin.SE3) -> dict[str, pin.SE3]:
+    """Pose of the container in the current gripper frame."""
+    return {"X_EP": X_0E.actInv(X_0P)}
+
+
+@transition_block(
+    reads={"X_current": "pose", "X_desired": "pose"},
+    writes={"error": "pose"},
+    latex=r"{}^{E}T_{d,c} = {}^{E}T_{c}\,\left({}^{E}T_{d}\right)^{-1}",
+)
+def pose_error(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE3]:
+    """The desired gripper pose in the current gripper frame.
+
+    With `X_current` the target's pose in the gripper frame now and `X_desired` where it
+    should be, the gripper must move by `X_current * X_desired^-1`.
+    """
+    return {"error": X_current * X_desired.inverse()}
+
+
+@transition_block(
+    reads={"error": "pose"},
+    writes={"motion": "pose"},
+    params=("max_step_m", "max_step_rad", "tolerance_m", "tolerance_rad"),
+    latex=r"{}^{E}T_{d',c} = R\left({}^{E}T_{d,c}\right)",
+)
+def regulator(
+    error: pin.SE3,
+    max_step_m: float = 0.01,
+    max_step_rad: float = 0.03,
+    tolerance_m: float = 0.001,
+    tolerance_rad: float = 0.0175,
+) -> dict[str, pin.SE3]:
+    """The regulator R: the share of the error allowed in one control step.
+
+    Translation and rotation are limited separately (the tip may move `max_step_m` per
+    step: 1 cm in 10 ms is the seed's 1 m/s). Within both tolerances the result is exactly
+    the identity, which is what the seed's "the motion is zero" tests.
+    """
+    p = error.translation
+    rot_vec = pin.log3(error.rotation)
+    dist, angle = float(np.linalg.norm(p)), float(np.linalg.norm(rot_vec))
+    if dist <= tolerance_m and angle <= tolerance_rad:
+        return {"motion": pin.SE3.Identity()}
+    p_step = p * min(1.0, max_step_m / dist) if dist > 0 else p.copy()
+    r_step = pin.exp3(rot_vec * min(1.0, max_step_rad / angle)) if angle > 0 else np.eye(3)
+    return {"motion": pin.SE3(r_step, p_step)}
+
+
+@transition_block(
+    reads={"motion": "pose", "w": "float", "k": "float", "w_max": "float"},
+    writes={"w_e": "float"},
+    latex=r"w_e = \begin{cases} w - k & {}^{E}T_{d',c} = \mathbf{1} \\ w_{max} & \text{otherwise}\end{cases}",
+)
+def grip_on_arrival(motion: pin.SE3, w: float, k: float, w_max: float) -> dict[str, float]:
+    """Pick's gripper: close on the cube (its width less the margin) once there, else open."""
+    return {"w_e": float(w - k) if is_zero_motion(motion) else float(w_max)}
+
+
+@transition_block(
+    reads={"motion": "pose", "w_p": "float", "w_max": "float"},
+    writes={"w_e": "float"},
+    latex=r"w_e = \begin{cases} w_{max} & {}^{E}T_{d',c} = \mathbf{1} \\ w_p & \text{otherwise}\end{cases}",
+)
+def release_on_arrival(motion: pin.SE3, w_p: float, w_max: float) -> dict[str, float]:
+    """Place's gripper: open (drop the cube) once over the container, else keep the grip."""
+    return {"w_e": float(w_max) if is_zero_motion(motion) else float(w_p)}
+
+
+@transition_block(
+    reads={"motion": "pose"},
+    writes={"STATUS": "enum"},
+    latex=r"STATUS = \begin{cases} BUSY & {}^{E}T_{d',c} = \mathbf{1} \\ FREE & \text{otherwise}\end{cases}",
+)
+def busy_on_arrival(motion: pin.SE3) -> dict[str, str]:
+    """Pick's status: BUSY once the grasp pose is reached (the cube is taken)."""
+    return {"STATUS": "BUSY" if is_zero_motion(motion) else "FREE"}
+
+
+@transition_block(
+    reads={"motion": "pose"},
+    writes={"STATUS": "enum"},
+    latex=r"STATUS = \begin{cases} FREE & {}^{E}T_{d',c} = \mathbf{1} \\ BUSY & \text{otherwise}\end{cases}",
+)
+def free_on_arrival(motion: pin.SE3) -> dict[str, str]:
+    """Place's status: FREE once the release pose is reached (the cube is dropped)."""
+    return {"STATUS": "FREE" if is_zero_motion(motion) else "BUSY"}

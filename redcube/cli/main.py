@@ -1,0 +1,35 @@
+"""The `redcube` command: joins the sub-apps; holds no logic of its own."""
+
+from __future__ import annotations
+
+import typer
+
+from redcube import __version__
+from redcube.cli import validate as validate_cmd
+
+app = typer.Typer(
+    name="redcube",
+    help="Design, check, draw, document and run embodied-agent control systems.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode="rich",
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"redcube {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def main(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """redcube: embodied-agent control systems, checked, drawn, documented and running."""
+
+
+app.command("validate")(validate_cmd.validate)
+app.command("schema")(validate_cmd.schema)

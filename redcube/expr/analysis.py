@@ -1,0 +1,188 @@
+"""Deciding facts about predicates by enumerating the finite domains of their atoms.
+
+An atom is `new(buffer)`, a boolean or enum name, or a numeric name compared with literals.
+Numeric names get one representative value for every region their literals cut the number
+line into, so comparisons against constants are decided exactly. A comparison between two
+numeric names cannot be enumerated; it becomes a free boolean (`opaque`), which makes a
+proof sound but possibly incomplete: a failure that depends on one is "not provable".
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from redcube.expr.bound import Lit, Var, _OPS
+from redcube.expr.parse import And, Cmp, New, Node, Not, Or
+from redcube.expr.render import to_unicode
+
+MAX_ASSIGNMENTS = 1 << 16
+
+
+@dataclass(frozen=True)
+class Atom:
+    key: tuple[str, str]  # ("new", buffer) | ("var", dotted) | ("cmp", text)
+    domain: tuple[Any, ...]
+    opaque: bool = False
+
+    @property
+    def label(self) -> str:
+        kind, name = self.key
+        return f"new({name})" if kind == "new" else name
+
+
+def _walk(node: Node) -> Iterator[Node]:
+    yield node
+    if isinstance(node, Not):
+        yield from _walk(node.operand)
+    elif isinstance(node, (And, Or)):
+        for p in node.operands:
+            yield from _walk(p)
+    elif isinstance(node, Cmp):
+        yield from _walk(node.left)
+        yield from _walk(node.right)
+
+
+def _is_opaque(cmp: Cmp) -> bool:
+    return isinstance(cmp.left, Var) and isinstance(cmp.right, Var) and cmp.left.ref.vtype.is_numeric
+
+
+def atoms_of(nodes: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> list[Atom]:
+    """The atoms of the predicates, each with the domain to enumerate."""
+    fixed = fixed or {}
+    found: dict[tuple[str, str], Atom] = {}
+    thresholds: dict[str, set[float]] = {}
+    numeric: dict[str, bool] = {}
+    for root in nodes:
+        for n in _walk(root):
+            if isinstance(n, New):
+                found.setdefault(("new", n.buffer), Atom(("new", n.buffer), (False, True)))
+            elif isinstance(n, Cmp) and _is_opaque(n):
+                key = ("cmp", to_unicode(n))
+                found.setdefault(key, Atom(key, (False, True), opaque=True))
+            elif isinstance(n, Cmp):
+                for side, other in ((n.left, n.right), (n.right, n.left)):
+                    if isinstance(side, Var) and side.ref.vtype.is_numeric and isinstance(other, Lit):
+                        thresholds.setdefault(side.ref.dotted, set()).add(float(other.value))
+                        numeric[side.ref.dotted] = side.ref.vtype.kind == "int"
+            elif isinstance(n, Var) and not n.ref.vtype.is_numeric:
+                vt = n.ref.vtype
+                domain = (False, True) if vt.kind == "bool" else tuple(vt.values)
+                key = ("var", n.ref.dotted)
+                if n.ref.dotted in fixed:
+                    domain = (fixed[n.ref.dotted],)
+                found.setdefault(key, Atom(key, domain))
+    for name, cuts in thresholds.items():
+        key = ("var", name)
+        domain = (fixed[name],) if name in fixed else _representatives(sorted(cuts), numeric[name])
+        found[key] = Atom(key, domain)
+    return sorted(found.values(), key=lambda a: (a.key[0] != "new", a.key))
+
+
+def _representatives(cuts: list[float], integer: bool) -> tuple[float, ...]:
+    points: set[float] = set()
+    for i, c in enumerate(cuts):
+        points.add(c)
+        points.add(c - 1 if integer else c - 1.0)
+        points.add(c + 1 if integer else c + 1.0)
+        if i + 1 < len(cuts) and not integer:
+            points.add((c + cuts[i + 1]) / 2)
+    if integer:
+        points = {p for p in points if float(p).is_integer()}
+        for c in cuts:
+            if not float(c).is_integer():
+                points |= {float(int(c // 1)), float(int(c // 1) + 1)}
+    return tuple(sorted(points))
+
+
+def assignments(atoms: Sequence[Atom]) -> Iterator[dict[tuple[str, str], Any]]:
+    keys = [a.key for a in atoms]
+    for values in itertools.product(*(a.domain for a in atoms)):
+        yield dict(zip(keys, values, strict=True))
+
+
+def count(atoms: Sequence[Atom]) -> int:
+    total = 1
+    for a in atoms:
+        total *= len(a.domain)
+    return total
+
+
+def evaluate(node: Node, env: Mapping[tuple[str, str], Any]) -> Any:
+    """Value of a bound predicate under an assignment of its atoms."""
+    if isinstance(node, Lit):
+        return node.value
+    if isinstance(node, Var):
+        return env[("var", node.ref.dotted)]
+    if isinstance(node, New):
+        return env[("new", node.buffer)]
+    if isinstance(node, Not):
+        return not evaluate(node.operand, env)
+    if isinstance(node, And):
+        return all(evaluate(p, env) for p in node.operands)
+    if isinstance(node, Or):
+        return any(evaluate(p, env) for p in node.operands)
+    if isinstance(node, Cmp):
+        if _is_opaque(node):
+            return env[("cmp", to_unicode(node))]
+        return bool(_OPS[node.op](evaluate(node.left, env), evaluate(node.right, env)))
+    raise TypeError(f"not a bound predicate: {node!r}")
+
+
+def describe(env: Mapping[tuple[str, str], Any], atoms: Sequence[Atom]) -> str:
+    parts = []
+    for a in atoms:
+        value = env[a.key]
+        if isinstance(value, bool):
+            value = "true" if value else "false"
+        elif isinstance(value, float) and value.is_integer():
+            value = int(value)
+        parts.append(f"{a.label} = {value}")
+    return ", ".join(parts)
+
+
+@dataclass
+class SelectionVerdict:
+    """Result of checking that exactly one of a set of conditions holds in every situation."""
+
+    atoms: list[Atom]
+    checked: int
+    overlap: tuple[dict, list[int]] | None = None  # assignment, indices that hold
+    gap: dict | None = None  # assignment where none holds
+    too_many: bool = False
+
+    @property
+    def proven(self) -> bool:
+        return not self.too_many and self.overlap is None and self.gap is None
+
+    @property
+    def uncertain(self) -> bool:
+        """Whether a failure may be an artefact of opaque comparisons."""
+        return any(a.opaque for a in self.atoms)
+
+
+def check_selection(conditions: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> SelectionVerdict:
+    """Mutual exclusion and exhaustiveness of `conditions`, by enumeration."""
+    atoms = atoms_of(conditions, fixed)
+    verdict = SelectionVerdict(atoms, 0)
+    if count(atoms) > MAX_ASSIGNMENTS:
+        verdict.too_many = True
+        return verdict
+    for env in assignments(atoms):
+        verdict.checked += 1
+        holding = [i for i, c in enumerate(conditions) if evaluate(c, env)]
+        if len(holding) > 1 and verdict.overlap is None:
+            verdict.overlap = (env, holding)
+        if not holding and verdict.gap is None:
+            verdict.gap = env
+    return verdict
+
+
+def satisfiable(node: Node, fixed: Mapping[str, Any] | None = None) -> bool | None:
+    """Whether some assignment makes `node` true (None when too large to enumerate)."""
+    atoms = atoms_of([node], fixed)
+    if count(atoms) > MAX_ASSIGNMENTS:
+        return None
+    return any(evaluate(node, env) for env in assignments(atoms))

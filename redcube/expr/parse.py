@@ -1,0 +1,186 @@
+"""Parsing predicates with an allowlist of Python expression nodes.
+
+A predicate is parsed by `ast.parse(mode="eval")` and accepted only if every node is one of:
+boolean operators, `not`, comparisons, names, `buffer.field`, numeric/boolean/string
+constants (negative numbers too), and calls of the predicate functions `new(buffer)`. Anything
+else (other calls, subscripts, lambdas, dunders, arithmetic) is refused with its column,
+before anything is evaluated. The result is a small tree of frozen nodes; names stay
+unresolved until `redcube.expr.scope` binds them against a subsystem's declarations.
+"""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass
+
+MAX_LENGTH = 2000
+
+
+class ExprError(Exception):
+    """A predicate is malformed or refers to something it may not; `col` is 0-based."""
+
+    def __init__(self, message: str, col: int = 0, hint: str | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.col = col
+        self.hint = hint
+
+
+@dataclass(frozen=True)
+class Node:
+    col: int
+
+
+@dataclass(frozen=True)
+class Const(Node):
+    value: bool | int | float | str
+
+
+@dataclass(frozen=True)
+class Name(Node):
+    """A name, or `buffer.field` when `field` is set."""
+
+    name: str
+    field: str | None = None
+
+    @property
+    def dotted(self) -> str:
+        return f"{self.name}.{self.field}" if self.field else self.name
+
+
+@dataclass(frozen=True)
+class New(Node):
+    buffer: str
+
+
+@dataclass(frozen=True)
+class Not(Node):
+    operand: Node
+
+
+@dataclass(frozen=True)
+class And(Node):
+    operands: tuple[Node, ...]
+
+
+@dataclass(frozen=True)
+class Or(Node):
+    operands: tuple[Node, ...]
+
+
+@dataclass(frozen=True)
+class Cmp(Node):
+    op: str  # one of == != < <= > >=
+    left: Node
+    right: Node
+
+
+_CMP = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">="}
+FUNCTIONS = ("new",)
+_CONSTANT_NAMES = {"true": True, "false": False, "True": True, "False": False}
+
+
+def parse_predicate(text: str) -> Node:
+    """Parse a predicate string into a node tree; ExprError (with column) when refused."""
+    if not isinstance(text, str):
+        raise ExprError("a condition must be a string", 0)
+    if len(text) > MAX_LENGTH:
+        raise ExprError(f"condition longer than {MAX_LENGTH} characters", 0)
+    if not text.strip():
+        raise ExprError("empty condition", 0, hint="write 'true' for a condition that always holds")
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError as exc:
+        col = max((exc.offset or 1) - 1, 0) + (len(text) - len(text.lstrip()))
+        raise ExprError(f"syntax error in condition: {exc.msg}", col) from None
+    except (ValueError, MemoryError, RecursionError):
+        raise ExprError("condition cannot be parsed", 0) from None
+    shift = len(text) - len(text.lstrip())
+    try:
+        return _convert(tree.body, shift)
+    except RecursionError:
+        raise ExprError("condition nested too deeply", 0) from None
+
+
+def _convert(node: ast.AST, shift: int) -> Node:
+    col = getattr(node, "col_offset", 0) + shift
+    if isinstance(node, ast.BoolOp):
+        parts = tuple(_convert(v, shift) for v in node.values)
+        return And(col, parts) if isinstance(node.op, ast.And) else Or(col, parts)
+    if isinstance(node, ast.UnaryOp):
+        if isinstance(node.op, ast.Not):
+            return Not(col, _convert(node.operand, shift))
+        if isinstance(node.op, ast.USub) and _is_number(node.operand):
+            return Const(col, -node.operand.value)  # type: ignore[attr-defined]
+        raise ExprError("only 'not' and a minus sign before a number are allowed here", col)
+    if isinstance(node, ast.Compare):
+        return _compare(node, col, shift)
+    if isinstance(node, ast.Name):
+        if node.id.startswith("__"):
+            raise ExprError(f"name '{node.id}' is not allowed", col)
+        if node.id in _CONSTANT_NAMES:
+            return Const(col, _CONSTANT_NAMES[node.id])
+        return Name(col, node.id)
+    if isinstance(node, ast.Attribute):
+        if not isinstance(node.value, ast.Name) or node.attr.startswith("_"):
+            raise ExprError("attribute access is allowed only as buffer.field", col)
+        return Name(col, node.value.id, node.attr)
+    if isinstance(node, ast.Constant):
+        if isinstance(node.value, (bool, int, float, str)) and node.value is not Ellipsis:
+            return Const(col, node.value)
+        raise ExprError(f"constant {node.value!r} is not allowed", col)
+    if isinstance(node, ast.Call):
+        return _call(node, col)
+    raise ExprError(_describe(node) + " is not allowed in a condition", col, hint=_ALLOWED)
+
+
+_ALLOWED = "allowed: not, and, or, parentheses, == != < <= > >=, names, buffer.field, numbers, new(buffer)"
+
+
+def _compare(node: ast.Compare, col: int, shift: int) -> Node:
+    operands = [node.left, *node.comparators]
+    pairs: list[Node] = []
+    for op, left, right in zip(node.ops, operands, operands[1:], strict=False):
+        if type(op) not in _CMP:
+            raise ExprError(f"operator '{type(op).__name__}' is not allowed", col, hint=_ALLOWED)
+        pairs.append(Cmp(col, _CMP[type(op)], _convert(left, shift), _convert(right, shift)))
+    return pairs[0] if len(pairs) == 1 else And(col, tuple(pairs))
+
+
+def _call(node: ast.Call, col: int) -> Node:
+    if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
+        raise ExprError(
+            "only the predicate function new(buffer) may be called", col, hint=_ALLOWED
+        )
+    if node.keywords or len(node.args) != 1 or not isinstance(node.args[0], ast.Name):
+        raise ExprError("new() takes exactly one input buffer name", col)
+    return New(col, node.args[0].id)
+
+
+def _is_number(node: ast.AST) -> bool:
+    return (
+        isinstance(node, ast.Constant)
+        and isinstance(node.value, (int, float))
+        and not isinstance(node.value, bool)
+    )
+
+
+def _describe(node: ast.AST) -> str:
+    names = {
+        ast.BinOp: "arithmetic",
+        ast.Subscript: "indexing",
+        ast.Lambda: "a lambda",
+        ast.IfExp: "a conditional expression",
+        ast.List: "a list",
+        ast.Tuple: "a tuple",
+        ast.Dict: "a dict",
+        ast.Set: "a set",
+        ast.ListComp: "a comprehension",
+        ast.GeneratorExp: "a generator",
+        ast.NamedExpr: "an assignment expression",
+        ast.JoinedStr: "an f-string",
+        ast.Starred: "unpacking",
+        ast.Await: "await",
+        ast.Yield: "yield",
+    }
+    return names.get(type(node), f"'{type(node).__name__}'")

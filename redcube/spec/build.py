@@ -1,0 +1,516 @@
+"""From the pydantic models to the checked intermediate form, collecting every problem.
+
+The builder never stops at the first mistake: a bad field, buffer, block or condition is
+reported and left out, and the rest is still built, so `validate` lists every error and the
+diagram commands can still draw the valid parts of a broken spec.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from redcube.errors import Diagnostic, Location
+from redcube.expr.bound import Ref, Scope, bind
+from redcube.expr.parse import ExprError, Node, parse_predicate
+from redcube.spec import ir
+from redcube.spec.bindings import BindingError, resolve_binding
+from redcube.spec.model import (
+    BehaviourModel,
+    BlockModel,
+    DeviceModel,
+    FieldModel,
+    LiteralValue,
+    SpecModel,
+    SubsystemModel,
+    TransitionModel,
+)
+from redcube.spec.source import LocatedDoc, did_you_mean
+from redcube.spec.types import ValueType, accepts, literal
+
+P = tuple[str | int, ...]
+
+
+class Builder:
+    """Builds one System from a validated SpecModel and its located document."""
+
+    def __init__(self, model: SpecModel, doc: LocatedDoc) -> None:
+        self.model = model
+        self.doc = doc
+        self.diagnostics: list[Diagnostic] = []
+        self.spec_dir = Path(doc.file).resolve().parent if doc.file and not doc.file.startswith("<") else None
+
+    # -- reporting ---------------------------------------------------------------------
+    def error(self, path: P, message: str, hint: str | None = None, *, key: bool = False) -> None:
+        self.diagnostics.append(self.doc.diag(path, message, key=key, hint=hint))
+
+    def warn(self, path: P, message: str, hint: str | None = None) -> None:
+        self.diagnostics.append(self.doc.diag(path, message, hint=hint, severity="warning"))
+
+    def expr_location(self, path: P, col: int) -> Location:
+        base = self.doc.locate(path)
+        line = self.doc.line_text(base.line)
+        quoted = 1 if line[base.col - 1 : base.col] in ("'", '"') else 0
+        return Location(base.file, base.line, base.col + quoted + col)
+
+    def expr_error(self, path: P, exc: ExprError) -> None:
+        self.diagnostics.append(Diagnostic(self.expr_location(path, exc.col), exc.message, hint=exc.hint))
+
+    # -- whole system ------------------------------------------------------------------
+    def build(self) -> ir.System:
+        devices = {n: self.device(n, d) for n, d in self.model.devices.items()}
+        periods = {n: d.period_ms for n, d in devices.items()}
+        raw: dict[str, tuple[str, SubsystemModel]] = {}
+        for agent_name, agent in self.model.agents.items():
+            for sub_name, sub in agent.subsystems.items():
+                if sub_name in raw or sub_name in devices:
+                    self.error(("agents", agent_name, "subsystems", sub_name),
+                               f"name '{sub_name}' is used twice", key=True)
+                    continue
+                raw[sub_name] = (agent_name, sub)
+                periods[sub_name] = sub.period_ms
+        self.periods = periods
+        self.devices = devices
+        self.raw = raw
+        agents = {}
+        for agent_name, agent in self.model.agents.items():
+            self.check_agent_kinds(agent_name)
+            subs = {n: self.subsystem(agent_name, n, s) for n, (a, s) in raw.items() if a == agent_name}
+            agents[agent_name] = ir.Agent(agent_name, subs, agent.meaning)
+        base = math.gcd(*periods.values()) if periods else 1
+        return ir.System(
+            name=self.model.name,
+            file=self.doc.file,
+            description=self.model.description,
+            agents=agents,
+            devices=devices,
+            plant=self.plant(),
+            assumptions=self.assumptions(),
+            base_step_ms=base,
+        )
+
+    def check_agent_kinds(self, agent_name: str) -> None:
+        subs = self.model.agents[agent_name].subsystems
+        controls = [n for n, s in subs.items() if s.kind == "control"]
+        if len(controls) != 1:
+            self.error(("agents", agent_name, "subsystems"),
+                       f"agent '{agent_name}' must have exactly one control subsystem, has {len(controls)}")
+
+    def plant(self) -> ir.Plant | None:
+        plant = self.model.plant
+        if plant is None:
+            return None
+        scenario = None
+        if plant.scenario is not None:
+            base = self.spec_dir or Path.cwd()
+            path = (base / plant.scenario).resolve()
+            if not path.is_file():
+                self.error(("plant", "scenario"), f"scenario file '{plant.scenario}' not found",
+                           hint=f"looked for {path}")
+            scenario = str(path)
+        return ir.Plant(plant.model, scenario, dict(plant.params))
+
+    def assumptions(self) -> dict[str, ir.Assumption]:
+        out = {}
+        for name, a in self.model.assumptions.items():
+            for i, sub in enumerate(a.travel_per_step):
+                if sub not in self.periods:
+                    self.error(("assumptions", name, "travel_per_step", i), f"unknown subsystem '{sub}'",
+                               hint=did_you_mean(sub, self.periods))
+            out[name] = ir.Assumption(name, a.value, a.unit, a.meaning, tuple(a.travel_per_step))
+        return out
+
+    # -- fields and devices ------------------------------------------------------------
+    def vtype(self, fm: FieldModel) -> ValueType:
+        return ValueType(fm.type, unit=fm.unit, size=fm.size, values=tuple(fm.values or ()),
+                         shape=tuple(fm.shape) if fm.shape else None)
+
+    def field(self, name: str, fm: FieldModel, path: P, *, memory: bool = False) -> ir.Field:
+        vtype = self.vtype(fm)
+        init = None
+        if memory:
+            init = self.initial_value(vtype, fm.init, path + ("init",))
+        elif fm.init is not None:
+            init = self.initial_value(vtype, fm.init, path + ("init",))
+        derived = None
+        if isinstance(fm.init, dict) and isinstance(fm.init.get("period_ratio"), list):
+            derived = " / ".join(f"{n} step" for n in fm.init["period_ratio"])
+        return ir.Field(name, vtype, init, fm.symbol, fm.meaning, fm.extension,
+                        self.doc.locate(path, key=True), derived)
+
+    def initial_value(self, vtype: ValueType, data: Any, path: P) -> Any:
+        if isinstance(data, dict) and set(data) == {"period_ratio"}:
+            return self.period_ratio(vtype, data["period_ratio"], path + ("period_ratio",))
+        if data is None:
+            return default_value(vtype)
+        try:
+            return literal(vtype, data)
+        except ValueError as exc:
+            self.error(path, f"initial value: {exc}")
+            return default_value(vtype)
+
+    def period_ratio(self, vtype: ValueType, names: Any, path: P) -> Any:
+        if vtype.kind != "int":
+            self.error(path, "period_ratio gives an integer; the field must be int")
+            return default_value(vtype)
+        if not (isinstance(names, list) and len(names) == 2 and all(isinstance(n, str) for n in names)):
+            self.error(path, "period_ratio takes two subsystem names: [slower, faster]")
+            return 0
+        periods = {}
+        for i, n in enumerate(names):
+            if n not in self.periods:
+                self.error(path + (i,), f"unknown subsystem '{n}'", hint=did_you_mean(n, self.periods))
+                return 0
+            periods[n] = self.periods[n]
+        a, b = periods[names[0]], periods[names[1]]
+        if a % b:
+            self.error(path, f"{names[0]}'s step ({a} ms) / {names[1]}'s step ({b} ms) is not a whole number",
+                       hint="choose time steps whose ratio is an integer")
+            return 0
+        return a // b
+
+    def device(self, name: str, d: DeviceModel) -> ir.Device:
+        path = ("devices", name)
+        inputs = {f: self.field(f, fm, path + ("inputs", f)) for f, fm in d.inputs.items()}
+        outputs = {f: self.field(f, fm, path + ("outputs", f)) for f, fm in d.outputs.items()}
+        if d.kind == "real_receptor" and inputs:
+            self.error(path + ("inputs",), "a real receptor takes no inputs; it only gives what it senses")
+        return ir.Device(name, d.kind, d.period_ms, inputs, outputs, dict(d.params), d.symbol, d.meaning,
+                         self.doc.locate(path, key=True))
+
+    # -- subsystems and buffers --------------------------------------------------------
+    def subsystem(self, agent: str, name: str, s: SubsystemModel) -> ir.Subsystem:
+        path: P = ("agents", agent, "subsystems", name)
+        memory = {f: self.field(f, fm, path + ("memory", f), memory=True) for f, fm in s.memory.items()}
+        inputs = {b: self.buffer(agent, name, b, "in", path + ("inputs", b)) for b in s.inputs}
+        outputs = {b: self.buffer(agent, name, b, "out", path + ("outputs", b)) for b in s.outputs}
+        inputs = {k: v for k, v in inputs.items() if v is not None}
+        outputs = {k: v for k, v in outputs.items() if v is not None}
+        clash = set(memory) & (set(inputs) | set(outputs))
+        for c in sorted(clash):
+            self.error(path + ("memory", c), f"'{c}' names both a memory field and a buffer", key=True)
+        shell = ir.Subsystem(name, agent, s.kind, s.period_ms, memory, inputs, outputs, {},
+                             s.symbol, s.meaning, s.period_reason, self.doc.locate(path, key=True))
+        behaviours = {}
+        for bname, bm in s.behaviours.items():
+            behaviour = BehaviourBuilder(self, shell, bname, bm, path + ("behaviours", bname)).build()
+            if behaviour is not None:
+                behaviours[bname] = behaviour
+        return ir.Subsystem(name, agent, s.kind, s.period_ms, memory, inputs, outputs, behaviours,
+                            s.symbol, s.meaning, s.period_reason, shell.location)
+
+    def buffer(self, agent: str, sub: str, name: str, direction: str, path: P) -> ir.Buffer | None:
+        s = self.raw[sub][1]
+        bm = s.inputs[name] if direction == "in" else s.outputs[name]
+        peer_text = bm.from_ if direction == "in" else bm.to
+        peer_key = "from" if direction == "in" else "to"
+        peer_fields = self.peer_fields(agent, sub, name, direction, peer_text, path + (peer_key,))
+        if peer_fields is None:
+            return None
+        peer, _, peer_buffer = peer_text.partition(".")
+        own = {f: self.field(f, fm, path + ("fields", f)) for f, fm in (bm.fields or {}).items()}
+        if bm.fields is None:
+            if peer_fields == "undeclared":
+                self.error(path, f"buffer '{name}' declares no fields and neither does its peer '{peer_text}'",
+                           hint="declare 'fields' on one side of the connection")
+                return None
+            fields = peer_fields
+        else:
+            fields = own
+            if isinstance(peer_fields, dict):
+                self.compare_fields(own, peer_fields, peer_text, path)
+        return ir.Buffer(name, direction, peer, peer_buffer or None, fields, bm.symbol, bm.meaning,
+                         bm.extension, self.doc.locate(path, key=True))
+
+    def compare_fields(self, own: Mapping[str, ir.Field], peer: Mapping[str, ir.Field], peer_text: str,
+                       path: P) -> None:
+        for f in sorted(set(own) | set(peer)):
+            if f not in peer:
+                self.error(path + ("fields", f), f"field '{f}' is not in the peer '{peer_text}'", key=True,
+                           hint=did_you_mean(f, peer))
+            elif f not in own:
+                self.error(path + ("fields",), f"field '{f}' of the peer '{peer_text}' is missing here")
+            elif own[f].vtype != peer[f].vtype:
+                self.error(path + ("fields", f),
+                           f"field '{f}' is {own[f].vtype} here but {peer[f].vtype} in '{peer_text}'", key=True)
+
+    def peer_fields(self, agent: str, sub: str, name: str, direction: str, peer_text: str, path: P
+                    ) -> dict[str, ir.Field] | str | None:
+        """The peer's declared fields ('undeclared' when it has none); None after an error."""
+        kind = self.raw[sub][1].kind
+        if "." not in peer_text:
+            return self.device_peer(sub, kind, direction, peer_text, path)
+        peer, _, peer_buffer = peer_text.partition(".")
+        if peer not in self.raw or self.raw[peer][0] != agent:
+            where = "in this agent" if peer in self.raw else ""
+            self.error(path, f"unknown subsystem '{peer}' {where}".strip(),
+                       hint=did_you_mean(peer, [n for n, (a, _) in self.raw.items() if a == agent]))
+            return None
+        if peer == sub:
+            self.error(path, "a buffer cannot connect a subsystem to itself")
+            return None
+        peer_model = self.raw[peer][1]
+        if kind != "control" and peer_model.kind != "control":
+            self.error(path, "virtual effectors and receptors exchange data only with their control subsystem")
+            return None
+        others = peer_model.outputs if direction == "in" else peer_model.inputs
+        side = "output" if direction == "in" else "input"
+        if peer_buffer not in others:
+            self.error(path, f"'{peer}' has no {side} buffer '{peer_buffer}'", hint=did_you_mean(peer_buffer, others))
+            return None
+        back = others[peer_buffer]
+        back_text = back.to if direction == "in" else back.from_
+        if back_text != f"{sub}.{name}":
+            self.error(path, f"'{peer_text}' is connected to '{back_text}', not to '{sub}.{name}'",
+                       hint=f"set its '{'to' if direction == 'in' else 'from'}' to {sub}.{name}")
+            return None
+        if back.fields is None:
+            return "undeclared"
+        peer_path: P = ("agents", agent, "subsystems", peer, "outputs" if direction == "in" else "inputs",
+                        peer_buffer)
+        return {f: self.field(f, fm, peer_path + ("fields", f)) for f, fm in back.fields.items()}
+
+    def device_peer(self, sub: str, kind: str, direction: str, device: str, path: P
+                    ) -> dict[str, ir.Field] | None:
+        if device not in self.devices:
+            self.error(path, f"unknown peer '{device}'",
+                       hint=did_you_mean(device, list(self.devices) + list(self.raw))
+                       or "a peer is SUBSYSTEM.BUFFER or a device name")
+            return None
+        d = self.devices[device]
+        wanted = {"real_effector": "virtual_effector", "real_receptor": "virtual_receptor"}[d.kind]
+        if kind != wanted:
+            self.error(path, f"{d.kind.replace('_', ' ')} '{device}' can be reached only by a "
+                             f"{wanted.replace('_', ' ')}, not by a {kind.replace('_', ' ')}")
+            return None
+        fields = d.outputs if direction == "in" else d.inputs
+        if not fields:
+            self.error(path, f"device '{device}' has no {'outputs' if direction == 'in' else 'inputs'}")
+            return None
+        return dict(fields)
+
+
+def default_value(vtype: ValueType) -> Any:
+    import numpy as np
+    import pinocchio as pin
+
+    return {
+        "float": 0.0,
+        "int": 0,
+        "bool": False,
+        "enum": vtype.values[0] if vtype.values else None,
+        "pose": pin.SE3.Identity(),
+        "vector": np.zeros(vtype.size or 0),
+    }.get(vtype.kind)
+
+
+class BehaviourBuilder:
+    """Builds one behaviour: its conditions and its transition functions' data flow."""
+
+    def __init__(self, b: Builder, sub: ir.Subsystem, name: str, model: BehaviourModel, path: P) -> None:
+        self.b, self.sub, self.name, self.model, self.path = b, sub, name, model, path
+        self.locals: dict[str, ValueType] = {}
+        self.local_origin: dict[str, str] = {}
+        self.block_ids: set[str] = set()
+        self.incomplete = False
+        self.ok = True
+
+    def scope(self) -> Scope:
+        return Scope(
+            memory={n: f.vtype for n, f in self.sub.memory.items()},
+            inputs={n: {f: fld.vtype for f, fld in buf.fields.items()} for n, buf in self.sub.inputs.items()},
+            locals=dict(self.locals),
+        )
+
+    def condition(self, text: str | bool, path: P) -> Node | None:
+        source = ("true" if text else "false") if isinstance(text, bool) else text
+        try:
+            return bind(parse_predicate(source), self.scope())
+        except ExprError as exc:
+            self.ok = False
+            if self.incomplete and exc.message.startswith("unknown name"):
+                return None  # a block that did not resolve would have defined it
+            self.b.expr_error(path, exc)
+            return None
+
+    def build(self) -> ir.Behaviour | None:
+        m = self.model
+        initial = self.condition(m.initial, self.path + ("initial",))
+        terminal_scope_ok = self.condition(m.terminal, self.path + ("terminal",))
+        transitions = []
+        targets: set[str] = set()
+        for i, tm in enumerate(m.transitions):
+            tr = self.transition(tm, self.path + ("transitions", i), targets)
+            if tr is not None:
+                transitions.append(tr)
+        if initial is None or terminal_scope_ok is None or not self.ok:
+            return None
+        text = lambda v: ("true" if v else "false") if isinstance(v, bool) else v  # noqa: E731
+        return ir.Behaviour(
+            self.name, initial, terminal_scope_ok, text(m.initial), text(m.terminal), tuple(transitions),
+            m.meaning, m.extension, self.b.doc.locate(self.path, key=True),
+            self.b.doc.locate(self.path + ("initial",)), self.b.doc.locate(self.path + ("terminal",)),
+        )
+
+    def target_fields(self, target: str, path: P) -> Mapping[str, ir.Field] | None:
+        if target == "memory":
+            return self.sub.memory
+        if target in self.sub.outputs:
+            return self.sub.outputs[target].fields
+        self.b.error(path, f"unknown target '{target}': expected 'memory' or an output buffer",
+                     hint=did_you_mean(target, ["memory", *self.sub.outputs]))
+        return None
+
+    def transition(self, tm: TransitionModel, path: P, targets: set[str]) -> ir.Transition | None:
+        fields = self.target_fields(tm.target, path + ("target",))
+        if tm.target in targets and tm.target != "memory":
+            self.b.error(path + ("target",), f"'{tm.target}' already has a transition function in this behaviour")
+            self.ok = False
+        targets.add(tm.target)
+        blocks = [self.block(bm, path + ("blocks", i)) for i, bm in enumerate(tm.blocks)]
+        when = None
+        if tm.when is not None:
+            when = self.condition(tm.when, path + ("when",))
+        if fields is None:
+            self.ok = False
+            return None
+        assigns = self.assigns(tm, fields, path)
+        if any(bl is None for bl in blocks) or assigns is None:
+            self.ok = False
+            return None
+        when_text = None if tm.when is None else (("true" if tm.when else "false")
+                                                   if isinstance(tm.when, bool) else tm.when)
+        return ir.Transition(tm.target, tuple(blocks), assigns, when, when_text,  # type: ignore[arg-type]
+                             tm.label, tm.extension, self.b.doc.locate(path))
+
+    def assigns(self, tm: TransitionModel, fields: Mapping[str, ir.Field], path: P) -> dict[str, ir.Source] | None:
+        out: dict[str, ir.Source] = {}
+        ok = True
+        for fname, source in tm.set.items():
+            spath = path + ("set", fname)
+            if fname not in fields:
+                self.b.error(spath, f"'{tm.target}' has no field '{fname}'", key=True,
+                             hint=did_you_mean(fname, fields))
+                ok = False
+                continue
+            ftype = fields[fname].vtype
+            if isinstance(source, LiteralValue):
+                try:
+                    value = literal(ftype, source.value)
+                except ValueError as exc:
+                    self.b.error(spath + ("value",), f"{fname}: {exc}")
+                    ok = False
+                    continue
+                out[fname] = ir.Constant(value, ftype, str(source.value))
+                continue
+            ref = self.reference(source, spath, ftype, f"field '{fname}'")
+            if ref is None:
+                ok = False
+                continue
+            out[fname] = ref
+        if tm.target != "memory":
+            missing = [f for f in fields if f not in tm.set]
+            if missing:
+                self.b.error(path + ("set",), f"transition to '{tm.target}' does not set {', '.join(missing)}",
+                             hint="an output buffer is sent whole: set every field")
+                ok = False
+        return out if ok else None
+
+    def reference(self, text: str, path: P, expected: ValueType, what: str) -> Ref | None:
+        name, _, fld = text.strip().partition(".")
+        try:
+            ref = self.scope().resolve(name, fld or None, 0)
+        except ExprError as exc:
+            if self.incomplete and not fld:
+                return Ref("local", name, None, ValueType("any"))
+            later = self.local_origin.get(name)
+            hint = exc.hint if later is None else None
+            self.b.error(path, exc.message, hint=hint)
+            return None
+        if not accepts(expected, ref.vtype):
+            self.b.error(path, f"{what} is {expected} but '{text}' is {ref.vtype}")
+            return None
+        return ref
+
+    def block(self, bm: BlockModel, path: P) -> ir.BlockUse | None:
+        try:
+            fn, decl = resolve_binding(bm.call, self.b.spec_dir)
+        except BindingError as exc:
+            self.b.error(path + ("call",), exc.message, hint=exc.hint)
+            self.incomplete = True
+            for local in (bm.out or {}).values():
+                self.locals[local] = ValueType("any")
+            return None
+        block_id = bm.id or decl.name
+        if block_id in self.block_ids:
+            self.b.error(path, f"block id '{block_id}' is used twice in behaviour '{self.name}'",
+                         hint="give one of them an 'id'")
+        self.block_ids.add(block_id)
+        inputs = self.block_inputs(bm, decl, path)
+        params = self.block_params(bm, decl, path)
+        outputs = self.block_outputs(bm, decl, path, block_id)
+        if inputs is None or params is None or outputs is None:
+            return None
+        return ir.BlockUse(block_id, bm.call, fn, decl, inputs, outputs, params, bm.label,
+                           bm.latex or decl.latex, bm.extension, self.b.doc.locate(path))
+
+    def block_inputs(self, bm: BlockModel, decl: Any, path: P) -> dict[str, Ref] | None:
+        wiring = dict(bm.in_ or {})
+        ok = True
+        for extra in sorted(set(wiring) - set(decl.reads)):
+            self.b.error(path + ("in", extra), f"block '{bm.call}' reads no '{extra}'", key=True,
+                         hint=did_you_mean(extra, decl.reads) or f"it reads: {', '.join(decl.reads)}")
+            ok = False
+        inputs = {}
+        for port, ptype in decl.reads.items():
+            source = wiring.get(port, port)
+            where = path + ("in", port) if port in wiring else path + ("call",)
+            ref = self.reference(source, where, ptype, f"input '{port}' of {decl.name}")
+            if ref is None:
+                ok = False
+            else:
+                inputs[port] = ref
+        return inputs if ok else None
+
+    def block_params(self, bm: BlockModel, decl: Any, path: P) -> dict[str, Any] | None:
+        import inspect
+
+        given = dict(bm.params or {})
+        ok = True
+        for extra in sorted(set(given) - set(decl.params)):
+            self.b.error(path + ("params", extra), f"block '{bm.call}' has no parameter '{extra}'", key=True,
+                         hint=did_you_mean(extra, decl.params) or (
+                             f"its parameters: {', '.join(decl.params)}" if decl.params else "it takes none"))
+            ok = False
+        for name, default in decl.params.items():
+            if name not in given:
+                if default is inspect.Parameter.empty:
+                    self.b.error(path, f"block '{bm.call}' needs parameter '{name}'")
+                    ok = False
+                else:
+                    given[name] = default
+        return given if ok else None
+
+    def block_outputs(self, bm: BlockModel, decl: Any, path: P, block_id: str) -> dict[str, str] | None:
+        renames = dict(bm.out or {})
+        ok = True
+        for extra in sorted(set(renames) - set(decl.writes)):
+            self.b.error(path + ("out", extra), f"block '{bm.call}' writes no '{extra}'", key=True,
+                         hint=did_you_mean(extra, decl.writes) or f"it writes: {', '.join(decl.writes)}")
+            ok = False
+        outputs = {}
+        for port, ptype in decl.writes.items():
+            local = renames.get(port, port)
+            if local in self.locals and not self.incomplete:
+                self.b.error(path + ("out",), f"'{local}' is already produced by block "
+                             f"'{self.local_origin.get(local, '?')}'", hint="rename one output with 'out'")
+                ok = False
+            if local in self.sub.inputs:
+                self.b.error(path + ("out",), f"block result '{local}' has the name of an input buffer")
+                ok = False
+            self.locals[local] = ptype
+            self.local_origin[local] = block_id
+            outputs[port] = local
+        return outputs if ok else None

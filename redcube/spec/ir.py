@@ -1,0 +1,204 @@
+"""The checked intermediate form: frozen, fully resolved, read by everything downstream.
+
+The validator, the diagrams, the formal description and the interpreter all read these
+objects; nothing downstream re-parses YAML or predicate strings. Run-time state lives
+elsewhere (`redcube.runtime`), so one System can be run many times.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from redcube.blocks import BlockDecl
+from redcube.errors import Location
+from redcube.expr.bound import Ref
+from redcube.expr.parse import Node
+from redcube.spec.types import ValueType
+
+
+@dataclass(frozen=True)
+class Field:
+    name: str
+    vtype: ValueType
+    init: Any = None
+    symbol: str | None = None
+    meaning: str | None = None
+    extension: str | None = None
+    location: Location | None = None
+    derived: str | None = None  # e.g. "c1 step / e1_1 step" for a period_ratio initial value
+
+
+@dataclass(frozen=True)
+class Buffer:
+    """An input or output buffer; `peer` is a subsystem or device name of the same agent."""
+
+    name: str
+    direction: str  # "in" | "out"
+    peer: str
+    peer_buffer: str | None  # None when the peer is a device
+    fields: Mapping[str, Field]
+    symbol: str | None = None
+    meaning: str | None = None
+    extension: str | None = None
+    location: Location | None = None
+
+    @property
+    def peer_is_device(self) -> bool:
+        return self.peer_buffer is None
+
+
+@dataclass(frozen=True)
+class Constant:
+    """A literal assigned by a transition function (`{value: ...}` in the spec)."""
+
+    value: Any
+    vtype: ValueType
+    text: str
+
+
+Source = Ref | Constant
+
+
+@dataclass(frozen=True)
+class BlockUse:
+    """One block of a transition function's data-flow graph."""
+
+    id: str
+    call: str
+    fn: Callable[..., Mapping[str, Any]] | None  # None when the binding did not resolve
+    decl: BlockDecl | None
+    inputs: Mapping[str, Ref]  # block parameter -> source
+    outputs: Mapping[str, str]  # block port -> local name
+    params: Mapping[str, Any]
+    label: str | None = None
+    latex: str | None = None
+    extension: str | None = None
+    location: Location | None = None
+
+
+@dataclass(frozen=True)
+class Transition:
+    """A transition function: blocks in dependency order, then the target's fields set."""
+
+    target: str  # "memory" or an output buffer name
+    blocks: tuple[BlockUse, ...]
+    assigns: Mapping[str, Source]  # target field -> source
+    when: Node | None = None
+    when_text: str | None = None
+    label: str | None = None
+    extension: str | None = None
+    location: Location | None = None
+
+
+@dataclass(frozen=True)
+class Behaviour:
+    name: str
+    initial: Node
+    terminal: Node
+    initial_text: str
+    terminal_text: str
+    transitions: tuple[Transition, ...]
+    meaning: str | None = None
+    extension: str | None = None
+    location: Location | None = None
+    initial_location: Location | None = None
+    terminal_location: Location | None = None
+
+    def reads_buffers(self) -> set[str]:
+        """Input buffers whose fields the transition functions read (consumes freshness)."""
+        out: set[str] = set()
+        for tr in self.transitions:
+            for block in tr.blocks:
+                out |= {r.name for r in block.inputs.values() if r.kind == "input"}
+            out |= {s.name for s in tr.assigns.values() if isinstance(s, Ref) and s.kind == "input"}
+        return out
+
+    def writes_memory(self) -> set[str]:
+        return {f for tr in self.transitions if tr.target == "memory" for f in tr.assigns}
+
+
+@dataclass(frozen=True)
+class Subsystem:
+    name: str
+    agent: str
+    kind: str  # "control" | "virtual_effector" | "virtual_receptor"
+    period_ms: int
+    memory: Mapping[str, Field]
+    inputs: Mapping[str, Buffer]
+    outputs: Mapping[str, Buffer]
+    behaviours: Mapping[str, Behaviour]
+    symbol: str | None = None
+    meaning: str | None = None
+    period_reason: str | None = None
+    location: Location | None = None
+
+    @property
+    def title(self) -> str:
+        return {"control": "control subsystem", "virtual_effector": "virtual effector",
+                "virtual_receptor": "virtual receptor"}[self.kind]
+
+
+@dataclass(frozen=True)
+class Device:
+    name: str
+    kind: str  # "real_effector" | "real_receptor"
+    period_ms: int
+    inputs: Mapping[str, Field]
+    outputs: Mapping[str, Field]
+    params: Mapping[str, Any]
+    symbol: str | None = None
+    meaning: str | None = None
+    location: Location | None = None
+
+
+@dataclass(frozen=True)
+class Agent:
+    name: str
+    subsystems: Mapping[str, Subsystem]
+    meaning: str | None = None
+
+    @property
+    def control(self) -> Subsystem | None:
+        return next((s for s in self.subsystems.values() if s.kind == "control"), None)
+
+
+@dataclass(frozen=True)
+class Assumption:
+    name: str
+    value: float
+    unit: str | None
+    meaning: str | None
+    travel_per_step: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Plant:
+    model: str
+    scenario: str | None  # resolved path, or None
+    params: Mapping[str, Any]
+
+
+@dataclass(frozen=True)
+class System:
+    """A checked spec."""
+
+    name: str
+    file: str
+    description: str | None
+    agents: Mapping[str, Agent]
+    devices: Mapping[str, Device]
+    plant: Plant | None
+    assumptions: Mapping[str, Assumption]
+    base_step_ms: int
+    facts: tuple[str, ...] = field(default=())
+
+    def subsystems(self) -> list[Subsystem]:
+        return [s for a in self.agents.values() for s in a.subsystems.values()]
+
+    def subsystem(self, name: str) -> Subsystem:
+        for s in self.subsystems():
+            if s.name == name:
+                return s
+        raise KeyError(name)
