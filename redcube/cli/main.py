@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from redcube import __version__
+from redcube.cli import run as run_cmd
 from redcube.cli import validate as validate_cmd
 
 app = typer.Typer(
@@ -33,3 +34,4 @@ def main(
 
 app.command("validate")(validate_cmd.validate)
 app.command("schema")(validate_cmd.schema)
+app.command("run")(run_cmd.run)

@@ -1,0 +1,1 @@
+"""Transition blocks of the small example specs in specs/examples/."""

@@ -1,0 +1,1 @@
+"""The generic multi-rate interpreter: buffers, the behaviour loop, the scheduler, tracing."""

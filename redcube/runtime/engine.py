@@ -1,0 +1,188 @@
+"""The multi-rate interpreter: one tick at a time, sense → compute → commit → actuate → advance.
+
+It knows nothing about any particular agent: it runs the checked intermediate form of any
+spec, with or without a plant (see docs/semantics.md for the rules implemented here).
+"""
+
+from __future__ import annotations
+
+import time
+from array import array
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+
+from redcube.errors import RunError
+from redcube.runtime.compiled import StepResult, SubsystemRunner
+from redcube.runtime.trace import TraceWriter
+from redcube.spec import ir
+
+
+class Plant(Protocol):
+    """The simulated world the devices of a spec live in."""
+
+    def sense(self, device: str) -> dict[str, Any] | None:
+        """The device's outputs now (None: nothing new, e.g. a lost camera frame)."""
+
+    def actuate(self, device: str, values: dict[str, Any]) -> None:
+        """Hand a real effector the command written to it in this tick."""
+
+    def advance(self) -> None:
+        """One base step of simulated time."""
+
+    @property
+    def finished(self) -> bool:
+        """Whether the plant has nothing more to do (e.g. every cube has an outcome)."""
+
+
+@dataclass
+class StepTimes:
+    """Compute time of every step of one subsystem, in nanoseconds."""
+
+    period_ms: int
+    ns: array
+
+    def summary(self) -> dict[str, Any]:
+        data = np.frombuffer(self.ns, dtype=np.int64) if len(self.ns) else np.zeros(0, dtype=np.int64)
+        ms = data / 1e6
+        pct = (lambda q: round(float(np.percentile(ms, q)), 4)) if len(ms) else (lambda q: 0.0)
+        return {
+            "period_ms": self.period_ms,
+            "steps": int(len(ms)),
+            "compute_ms": {"p50": pct(50), "p99": pct(99), "max": round(float(ms.max()), 4) if len(ms) else 0.0},
+            "overruns": int(np.count_nonzero(ms > self.period_ms)),
+        }
+
+
+@dataclass
+class RunOutcome:
+    reason: str  # "duration" | "finished" | "interrupted" | "error"
+    t_ms: int
+    message: str | None = None
+
+
+class Interpreter:
+    """Executes a System tick by tick; holds all run-time state (the System stays frozen)."""
+
+    def __init__(
+        self,
+        system: ir.System,
+        *,
+        plant: Plant | None = None,
+        trace: TraceWriter | None = None,
+        check_contracts: bool = False,
+        clock: Callable[[], int] = time.perf_counter_ns,
+    ) -> None:
+        devices_used = [d for d in system.devices if self._bound(system, d)]
+        if devices_used and plant is None:
+            raise RunError(f"the spec binds devices ({', '.join(devices_used)}) but has no plant to run them")
+        self.system = system
+        self.plant = plant
+        self.trace = trace
+        self.clock = clock
+        self.base_ms = system.base_step_ms
+        subs = sorted(system.subsystems(), key=lambda s: s.name)
+        self.runners = {s.name: SubsystemRunner(s, check_contracts=check_contracts) for s in subs}
+        self.times = {s.name: StepTimes(s.period_ms, array("q")) for s in subs}
+        self.every = {s.name: s.period_ms // self.base_ms for s in subs}
+        self.routes = self._routes(subs)
+        self.sensors = [(d.name, d.period_ms // self.base_ms, sub, buf)
+                        for d in system.devices.values() for sub, buf in self._readers(subs, d.name)]
+        self.tick = 0
+        for runner in self.runners.values():
+            runner.want_atoms = trace is not None
+
+    @staticmethod
+    def _bound(system: ir.System, device: str) -> bool:
+        return any(b.peer == device for s in system.subsystems() for b in (*s.inputs.values(), *s.outputs.values()))
+
+    @staticmethod
+    def _routes(subs: list[ir.Subsystem]) -> dict[tuple[str, str], tuple[str, str | None]]:
+        """(subsystem, output buffer) -> (peer subsystem or device, peer input buffer or None)."""
+        return {(s.name, b.name): (b.peer, b.peer_buffer) for s in subs for b in s.outputs.values()}
+
+    @staticmethod
+    def _readers(subs: list[ir.Subsystem], device: str) -> list[tuple[str, str]]:
+        return [(s.name, b.name) for s in subs for b in s.inputs.values() if b.peer == device]
+
+    @property
+    def t_ms(self) -> int:
+        return self.tick * self.base_ms
+
+    # -- one tick ----------------------------------------------------------------------
+    def step(self) -> None:
+        tick, t_ms = self.tick, self.tick * self.base_ms
+        plant = self.plant
+        for device, every, sub, buf in self.sensors:
+            if tick % every == 0:
+                values = plant.sense(device)  # type: ignore[union-attr]
+                if values is not None:
+                    self.runners[sub].deliver(buf, values)
+        t = t_ms / 1000.0
+        results: list[tuple[SubsystemRunner, StepResult, int]] = []
+        clock = self.clock
+        for name, runner in self.runners.items():
+            if tick % self.every[name]:
+                continue
+            start = clock()
+            result = runner.step(t)
+            elapsed = clock() - start
+            self.times[name].ns.append(elapsed)
+            results.append((runner, result, elapsed))
+        commands = self._commit(results)
+        if self.trace is not None:
+            for runner, result, elapsed in results:
+                self.trace.step(t_ms, runner.name, result, elapsed)
+        if plant is not None:
+            for device, values in commands:
+                plant.actuate(device, values)
+            plant.advance()
+        self.tick += 1
+
+    def _commit(self, results: list[tuple[SubsystemRunner, StepResult, int]]) -> list[tuple[str, dict]]:
+        for runner, result, _ in results:
+            runner.commit(result)
+        commands = []
+        for runner, result, _ in results:
+            for buf, values in result.writes.items():
+                peer, peer_buf = self.routes[(runner.name, buf)]
+                if peer_buf is None:
+                    commands.append((peer, values))
+                else:
+                    self.runners[peer].deliver(peer_buf, values)
+        return commands
+
+    # -- a whole run -------------------------------------------------------------------
+    def run(self, duration_ms: int | None = None, *, progress: Callable[[int], None] | None = None,
+            progress_every_ms: int = 100) -> RunOutcome:
+        """Run until the duration, the plant finishing, an error or Ctrl-C; never loses the trace."""
+        end_tick = None if duration_ms is None else -(-duration_ms // self.base_ms)
+        every = max(1, progress_every_ms // self.base_ms)
+        outcome: RunOutcome
+        try:
+            while True:
+                if end_tick is not None and self.tick >= end_tick:
+                    outcome = RunOutcome("duration", self.t_ms)
+                    break
+                if self.plant is not None and self.plant.finished:
+                    outcome = RunOutcome("finished", self.t_ms)
+                    break
+                self.step()
+                if progress is not None and self.tick % every == 0:
+                    progress(self.t_ms)
+        except RunError as exc:
+            outcome = RunOutcome("error", self.t_ms, str(exc))
+        except KeyboardInterrupt:
+            outcome = RunOutcome("interrupted", self.t_ms, "interrupted by the user")
+        if self.trace is not None:
+            self.trace.end(outcome.t_ms, outcome.reason, outcome.message)
+        return outcome
+
+    def timing(self) -> dict[str, dict[str, Any]]:
+        return {name: t.summary() for name, t in self.times.items()}
+
+    def behaviour_counts(self) -> dict[str, dict[str, int]]:
+        """How many times each behaviour of each subsystem was selected."""
+        return {name: dict(r.selections) for name, r in self.runners.items()}
