@@ -6,6 +6,7 @@ import typer
 
 from redcube import __version__
 from redcube.cli import run as run_cmd
+from redcube.cli import trace_cmd
 from redcube.cli import validate as validate_cmd
 
 app = typer.Typer(
@@ -35,3 +36,4 @@ def main(
 app.command("validate")(validate_cmd.validate)
 app.command("schema")(validate_cmd.schema)
 app.command("run")(run_cmd.run)
+app.add_typer(trace_cmd.app, name="trace")

@@ -11,8 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from redcube.errors import RunError
-from redcube.expr.analysis import atoms_of, describe
-from redcube.expr.bound import compile_predicate, getter, refs_of
+from redcube.expr.bound import buffers_tested, compile_predicate, getter, refs_of
 from redcube.expr.render import to_unicode
 from redcube.runtime.values import copy_value
 from redcube.spec import ir
@@ -103,7 +102,9 @@ class SubsystemRunner:
         self.fresh: dict[str, bool] = {n: False for n in sub.inputs}
         self.active: _Behaviour | None = None
         self.steps = 0
-        self._atoms = atoms_of([b.b.initial for b in self.behaviours])
+        initials = [b.b.initial for b in self.behaviours]
+        self._tested = sorted({buf for node in initials for buf in buffers_tested(node)})
+        self._names = list({r.dotted: r for node in initials for r in refs_of(node)}.values())
         self.want_atoms = False  # set when tracing: record the atoms of every selection
         self.selections: dict[str, int] = {b.name: 0 for b in self.behaviours}
         self.behaviour_steps: dict[str, int] = {b.name: 0 for b in self.behaviours}
@@ -171,19 +172,15 @@ class SubsystemRunner:
         return holding[0], values, atoms
 
     def _atoms_text(self, ctx: Ctx) -> str:
-        atoms = self._atoms
-        env: dict[tuple[str, str], Any] = {}
-        for a in atoms:
-            kind, name = a.key
-            if kind == "new":
-                env[a.key] = ctx.fresh[name]
-            elif kind == "var":
-                buf, _, fld = name.partition(".")
-                env[a.key] = (ctx.inputs.get(buf, {}).get(fld, "unwritten") if fld
-                              else ctx.memory.get(name, ctx.steps if name == "steps" else ctx.t))
-            else:
-                env[a.key] = "?"
-        return describe(env, atoms) if atoms else "none"
+        """Every atom of the initial conditions with its value now: new(x) and each name read."""
+        parts = [f"new({b}) = {str(ctx.fresh[b]).lower()}" for b in self._tested]
+        for ref in self._names:
+            try:
+                value = getter(ref)(ctx)
+            except KeyError:
+                value = "unwritten"
+            parts.append(f"{ref.dotted} = {str(value).lower() if isinstance(value, bool) else value}")
+        return ", ".join(parts) or "none"
 
     def _transition(self, tr: _Transition, ctx: Ctx, behaviour: _Behaviour) -> dict[str, Any] | None:
         what = f"the transition function to {tr.target}"
