@@ -1,0 +1,215 @@
+"""Hypothesis properties of the interpreter on generated specs and on a1's control subsystem."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from redcube.runtime.compiled import SubsystemRunner
+from redcube.spec.load import check_spec
+from tests.conftest import SPECS
+from tests.runtime.helpers import run_trace, steps_of, without_timing, write_spec
+
+SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def small_specs(draw):
+    """A control subsystem whose behaviours partition (new(x), mode), fed by a ticking receptor."""
+    k = draw(st.integers(2, 3))
+    modes = [f"M{i}" for i in range(k)]
+    pc, pr = draw(st.sampled_from([1, 2, 3, 4])), draw(st.sampled_from([1, 2, 3, 5]))
+    behaviours = []
+    terminals = {}
+    for mode in modes:
+        for fresh in (True, False):
+            name = f"{'Fresh' if fresh else 'Stale'}{mode}"
+            kind = draw(st.sampled_from(["true", "steps", "leave"]))
+            n = draw(st.integers(1, 4))
+            terminal = {"true": "true", "steps": f"steps >= {n}", "leave": f"mode != {mode}"}[kind]
+            terminals[name] = (kind, n, mode)
+            order = draw(st.permutations(modes))
+            source = "x.count" if fresh else "n"
+            initial = f"{'' if fresh else 'not '}new(x) and mode == {mode}"
+            behaviours.append(f"""
+          {name}:
+            initial: {initial}
+            terminal: {terminal}
+            transitions:
+              - target: memory
+                blocks:
+                  - call: blocks_for_tests:pick_by_value
+                    in: {{value: {source}}}
+                    params: {{values: [{', '.join(order)}]}}
+                  - call: blocks_for_tests:increment
+                    in: {{value: n}}
+                set: {{mode: choice, n: next}}""")
+    control = f"""
+      c:
+        kind: control
+        period_ms: {pc}
+        memory:
+          mode: {{type: enum, values: [{', '.join(modes)}], init: {modes[0]}}}
+          n: {{type: int, init: 0}}
+        inputs:
+          x: {{from: r.y}}
+        behaviours:{''.join(behaviours)}
+"""
+    receptor = f"""
+      r:
+        kind: virtual_receptor
+        period_ms: {pr}
+        memory:
+          count: {{type: int, init: 0}}
+        outputs:
+          y: {{to: c.x, fields: {{count: {{type: int}}}}}}
+        behaviours:
+          Tick:
+            initial: true
+            terminal: false
+            transitions:
+              - target: y
+                blocks:
+                  - {{call: "blocks_for_tests:increment", in: {{value: count}}}}
+                set: {{count: next}}
+              - {{target: memory, set: {{count: next}}}}
+"""
+    head = "redcube: 1\nname: generated\nagents:\n  a:\n    subsystems:"
+    swapped = draw(st.booleans())
+    return head + (receptor + control if swapped else control + receptor), head + (control + receptor if swapped else receptor + control), terminals
+
+
+def _check_behaviour_loop(records: list[dict], terminals: dict) -> None:
+    memory = {"mode": "M0", "n": 0}
+    active = None
+    for rec in records:
+        if rec["selected"]:
+            assert active is None, "a behaviour was selected while another was active"
+            holding = [b for b, v in rec["conditions"].items() if v]
+            assert holding == [rec["behaviour"]], "selected without its initial condition holding alone"
+            active = rec["behaviour"]
+        else:
+            assert rec["behaviour"] == active, "the active behaviour changed without selection"
+        if "memory" in rec:
+            memory = rec["memory"]
+        kind, n, mode = terminals[rec["behaviour"]]
+        expected = {"true": True, "steps": rec["steps"] >= n, "leave": memory["mode"] != mode}[kind]
+        assert rec["ended"] == expected, "ended other than when its terminal condition held"
+        if kind == "true":
+            assert rec["steps"] == 1 and rec["selected"], "a one-step behaviour lasted longer"
+        if rec["ended"]:
+            active = None
+
+
+@SETTINGS
+@given(small_specs())
+def test_generated_specs_follow_the_behaviour_loop_and_ignore_listing_order(case):
+    text, reordered, terminals = case
+    with tempfile.TemporaryDirectory() as tmp:
+        records, _ = run_trace(write_spec(Path(tmp), text), 60)
+        again, _ = run_trace(write_spec(Path(tmp), reordered, "reordered.yaml"), 60)
+        rerun, _ = run_trace(write_spec(Path(tmp), text, "rerun.yaml"), 60)
+    _check_behaviour_loop(steps_of(records, "c"), terminals)
+    strip = lambda rs: without_timing(r for r in rs if r["type"] != "header")  # noqa: E731
+    assert strip(records) == strip(again)
+    assert strip(records) == strip(rerun)
+
+
+# -- a1's control subsystem with generated buffer histories ---------------------------------
+
+def _c1():
+    result = check_spec(SPECS / "agent_a1.yaml")
+    assert result.system is not None
+    return result.system.subsystem("c1")
+
+
+C1 = _c1()
+MEM = {n: f.init for n, f in C1.memory.items()}
+
+
+def _pose(draw, scale=0.3):
+    xyz = draw(st.lists(st.floats(-scale, scale), min_size=3, max_size=3))
+    rpy = draw(st.lists(st.floats(-0.3, 0.3), min_size=3, max_size=3))
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz))
+
+
+@st.composite
+def histories(draw):
+    events = []
+    for _ in range(draw(st.integers(5, 40))):
+        X_0E = pin.SE3(pin.rpy.rpyToMatrix(np.pi, 0, 0), np.array([0.5, 0.0, 0.3])) * _pose(draw, 0.1)
+        kind = draw(st.sampled_from(["none", "gripper", "cube_far", "cube_at_grasp", "at_release"]))
+        small = pin.SE3(pin.rpy.rpyToMatrix(0, 0, draw(st.floats(-0.01, 0.01))),
+                        np.array(draw(st.lists(st.floats(-0.0005, 0.0005), min_size=3, max_size=3))))
+        if kind == "at_release":
+            X_0E = MEM["T_0_P"] * MEM["T_EP_d"].inverse() * small
+        events.append((kind, X_0E, small, draw(st.floats(0.03, 0.06))))
+    return events
+
+
+@SETTINGS
+@given(histories())
+def test_a1_status_changes_only_through_the_grasp_and_release_branches(events):
+    runner = SubsystemRunner(C1, check_contracts=True)
+    runner.deliver("x_e", {"T_0E_c": events[0][1]})
+    for i, (kind, X_0E, small, w) in enumerate(events):
+        if kind != "none":
+            runner.deliver("x_e", {"T_0E_c": X_0E})
+        if kind == "cube_far":
+            runner.deliver("x_r", {"T_CG_c": MEM["T_0_C"].inverse() * X_0E * pin.SE3(np.eye(3), np.array([0.1, 0, 0.1])), "w": w})
+        elif kind == "cube_at_grasp":
+            X_CG = MEM["T_0_C"].inverse() * X_0E * small * MEM["T_EG_d"]
+            runner.deliver("x_r", {"T_CG_c": X_CG, "w": w})
+        before = runner.memory["STATUS"]
+        result = runner.step(i * 0.01)
+        runner.commit(result)
+        after = runner.memory["STATUS"]
+        motion = result.writes["y_e"]["T_E_dpc"]
+        identity = np.array_equal(motion.homogeneous, np.eye(4))
+        if result.behaviour == "Idle":
+            assert result.steps == 1 and result.ended
+            assert identity and result.memory is None
+        if before == "FREE" and after == "BUSY":
+            assert result.behaviour == "Pick" and identity
+            assert result.writes["y_e"]["w_e"] < MEM["w_max"]
+        if before == "BUSY" and after == "FREE":
+            assert result.behaviour == "Place" and identity
+            assert result.writes["y_e"]["w_e"] == MEM["w_max"]
+        if result.behaviour in ("Pick", "Place") and not identity:
+            assert before == after
+
+
+def test_trace_lines_are_valid_json_and_flushed_before_the_end(tmp_path):
+    text = (SPECS / "examples" / "counter.yaml").read_text()
+    path = write_spec(tmp_path, text)
+    records, _ = run_trace(path, 500)
+    assert records[0]["type"] == "header" and records[-1]["type"] == "end"
+    assert all(isinstance(json.dumps(r), str) for r in records)
+
+
+def test_a1_scripted_cycle_goes_free_busy_free():
+    """The branches the property guards are really taken: grasp, then carry, then release."""
+    runner = SubsystemRunner(C1, check_contracts=True)
+    X_0E = pin.SE3(pin.rpy.rpyToMatrix(np.pi, 0, 0), np.array([0.5, 0.0, 0.3]))
+    runner.deliver("x_e", {"T_0E_c": X_0E})
+    runner.deliver("x_r", {"T_CG_c": MEM["T_0_C"].inverse() * X_0E * MEM["T_EG_d"], "w": 0.05})
+    seen = []
+    for i in range(3):
+        result = runner.step(i * 0.01)
+        runner.commit(result)
+        seen.append((result.behaviour, runner.memory["STATUS"]))
+        if i == 0:
+            assert abs(result.writes["y_e"]["w_e"] - (0.05 - MEM["k"])) < 1e-12
+    assert seen[0] == ("Pick", "BUSY")
+    assert seen[1] == ("Place", "BUSY")  # far from the container: carry on
+    runner.deliver("x_e", {"T_0E_c": MEM["T_0_P"] * MEM["T_EP_d"].inverse()})
+    result = runner.step(0.03)
+    runner.commit(result)
+    assert (result.behaviour, runner.memory["STATUS"]) == ("Place", "FREE")
+    assert result.writes["y_e"]["w_e"] == MEM["w_max"]
