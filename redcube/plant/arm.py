@@ -1,0 +1,155 @@
+"""The real effector E1: the six-joint arm and its two-finger gripper in PyBullet.
+
+Interface (the only channel to the agent): it takes desired motor-shaft position
+increments `m_dp` (motor rad; motor = joint angle × gear ratio) and a gripper opening
+`w_e` (m), and gives the current motor positions `m_c` and the measured opening `w_c`.
+
+Increments are integrated into a joint command (clamped to the joint limits); a
+reference follows the command no faster than each joint's speed limit, and PyBullet's
+position servo tracks the reference with the joint's rated effort. The fingers work the
+same way (their reference moves at the finger speed) and are coupled by a JOINT_GEAR
+constraint, because PyBullet ignores <mimic> and two uncoupled position-controlled
+fingers leave a grasped cube off centre.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from redcube.plant.config import MAX_OPENING_M, ArmConfig
+
+
+def joint_map(client: int, body: int) -> dict[str, int]:
+    """PyBullet joint indices by URDF joint name (PyBullet also counts fixed joints)."""
+    out = {}
+    for j in range(p.getNumJoints(body, physicsClientId=client)):
+        out[p.getJointInfo(body, j, physicsClientId=client)[1].decode()] = j
+    return out
+
+
+def link_index(client: int, body: int, link_name: str) -> int:
+    """PyBullet link index of a URDF link (a link's index is that of its parent joint)."""
+    for j in range(p.getNumJoints(body, physicsClientId=client)):
+        if p.getJointInfo(body, j, physicsClientId=client)[12].decode() == link_name:
+            return j
+    raise KeyError(f"no link named {link_name!r}")
+
+
+class Arm:
+    """The arm in one physics client: loading, servoing, reading."""
+
+    def __init__(self, client: int, cfg: ArmConfig, dt: float) -> None:
+        self.client = client
+        self.cfg = cfg
+        self.dt = dt
+        self.body = p.loadURDF(
+            cfg.urdf_path,
+            basePosition=cfg.base.xyz,
+            baseOrientation=p.getQuaternionFromEuler(cfg.base.rpy),
+            useFixedBase=True,
+            flags=p.URDF_USE_INERTIA_FROM_FILE,
+            physicsClientId=client,
+        )
+        names = joint_map(client, self.body)
+        self.joints = [names[n] for n in cfg.joint_names]
+        self.fingers = [names[n] for n in cfg.finger_joint_names]
+        self.tcp_link = link_index(client, self.body, cfg.tcp_frame)
+        info = [p.getJointInfo(self.body, j, physicsClientId=client) for j in self.joints]
+        self.lower = np.array([i[8] for i in info])
+        self.upper = np.array([i[9] for i in info])
+        self.effort = np.array([i[10] for i in info])
+        self.max_speed = np.array([i[11] for i in info])
+        self.gear = np.array(cfg.gear_ratios, dtype=float)
+        self.q_cmd = np.clip(np.array(cfg.home_q, dtype=float), self.lower, self.upper)
+        self.q_ref = self.q_cmd.copy()
+        self.w_cmd = MAX_OPENING_M
+        self.w_ref = MAX_OPENING_M
+        self._pending = np.zeros(6)
+        self._reset_state()
+        self._couple_fingers()
+        for j in self.fingers:
+            p.changeDynamics(
+                self.body, j, lateralFriction=cfg.finger_friction, physicsClientId=client
+            )
+
+    def _reset_state(self) -> None:
+        for j, q in zip(self.joints, self.q_ref, strict=True):
+            p.resetJointState(self.body, j, float(q), physicsClientId=self.client)
+        for j in self.fingers:
+            p.resetJointState(self.body, j, self.w_ref / 2, physicsClientId=self.client)
+
+    def _couple_fingers(self) -> None:
+        """Mirror the fingers: both joint axes point outwards, so the gear ratio is -1."""
+        left, right = self.fingers
+        self.gear_constraint = p.createConstraint(
+            self.body, left, self.body, right, p.JOINT_GEAR, (1, 0, 0), (0, 0, 0), (0, 0, 0),
+            physicsClientId=self.client,
+        )
+        p.changeConstraint(
+            self.gear_constraint,
+            gearRatio=-1,
+            erp=self.cfg.gear_erp,
+            maxForce=self.cfg.gear_max_force_n,
+            physicsClientId=self.client,
+        )
+
+    def command(self, m_dp: np.ndarray, w_e: float) -> None:
+        """Queue motor increments (summed until the next step) and the latest opening."""
+        m_dp = np.asarray(m_dp, dtype=float).reshape(6)
+        if not np.all(np.isfinite(m_dp)) or not np.isfinite(w_e):
+            raise ValueError("effector command must be finite")
+        self._pending += m_dp
+        self.w_cmd = float(min(max(w_e, 0.0), MAX_OPENING_M))
+
+    def actuate(self) -> None:
+        """Apply the queued command and set the servo targets for the coming step."""
+        self.q_cmd = np.clip(self.q_cmd + self._pending / self.gear, self.lower, self.upper)
+        self._pending[:] = 0.0
+        step = np.clip(self.q_cmd - self.q_ref, -self.max_speed * self.dt, self.max_speed * self.dt)
+        self.q_ref = self.q_ref + step
+        p.setJointMotorControlArray(
+            self.body,
+            self.joints,
+            p.POSITION_CONTROL,
+            targetPositions=self.q_ref.tolist(),
+            targetVelocities=(step / self.dt).tolist(),
+            forces=self.effort.tolist(),
+            positionGains=[self.cfg.position_gain] * 6,
+            velocityGains=[self.cfg.velocity_gain] * 6,
+            physicsClientId=self.client,
+        )
+        w_step = 2 * self.cfg.finger_speed_mps * self.dt
+        self.w_ref += min(max(self.w_cmd - self.w_ref, -w_step), w_step)
+        p.setJointMotorControlArray(
+            self.body,
+            self.fingers,
+            p.POSITION_CONTROL,
+            targetPositions=[self.w_ref / 2] * 2,
+            forces=[self.cfg.finger_force_n] * 2,
+            positionGains=[self.cfg.position_gain] * 2,
+            velocityGains=[self.cfg.velocity_gain] * 2,
+            physicsClientId=self.client,
+        )
+
+    def joint_positions(self) -> np.ndarray:
+        """Measured joint angles (rad), in the configured joint order."""
+        states = p.getJointStates(self.body, self.joints, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def opening(self) -> float:
+        """Measured gripper opening (m): the sum of the two finger joint values."""
+        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
+        return float(states[0][0] + states[1][0])
+
+    def read(self) -> dict[str, np.ndarray | float]:
+        """The real effector's output: motor positions m_c and opening w_c."""
+        return {"m_c": self.joint_positions() * self.gear, "w_c": self.opening()}
+
+    def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ground-truth TCP position and 3x3 rotation in world frame 0."""
+        state = p.getLinkState(
+            self.body, self.tcp_link, computeForwardKinematics=1, physicsClientId=self.client
+        )
+        rot = np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        return np.array(state[4]), rot

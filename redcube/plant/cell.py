@@ -1,0 +1,220 @@
+"""ConveyorCell: the plant the agent runs against, one millisecond at a time.
+
+The agent's only channels are the device interfaces: `apply_effector` / `read_effector`
+(the real effector E1) and `read_camera` (the real receptor R1). Everything else here
+(cube records, summary, ground-truth poses, belt speed) is for scoring, tests and videos.
+
+Randomness: one generator seeded from the scenario seed (or the override) spawns three
+independent streams, for the belt speed, the cubes and the camera faults; so the cube
+sequence and the belt speed depend on the seed alone, never on how often the camera is
+read, and no global random state is touched.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pybullet as p
+
+from redcube.plant.arm import Arm
+from redcube.plant.belt import Belt, BeltSpeed
+from redcube.plant.camera import Camera, side_view
+from redcube.plant.config import CellConfig
+from redcube.plant.cubes import CubeDraw, CubeRecord, create_cube_body, draw_cube
+from redcube.plant.scenario import Scenario
+from redcube.plant.scene import DT_S, add_container, add_floor, configure, connect, show_floor
+from redcube.plant.scoring import Container, Scorer
+
+CAP_EXTRA_S = 30.0
+"""The run stops at duration_s + this, whatever the cubes are doing."""
+
+
+class ConveyorCell:
+    """A headless (or GUI) PyBullet conveyor cell driven by a scenario."""
+
+    dt_ms = 1
+
+    def __init__(
+        self,
+        config: CellConfig | None = None,
+        scenario: Scenario | None = None,
+        seed: int | None = None,
+        gui: bool = False,
+    ) -> None:
+        self.config = config or CellConfig()
+        self.scenario = scenario or Scenario()
+        self.seed = self.scenario.seed if seed is None else int(seed)
+        _check_fits(self.config, self.scenario)
+        belt_rng, cube_rng, camera_rng = np.random.default_rng(self.seed).spawn(3)
+        self.client = connect(gui)
+        configure(self.client, self.config.physics)
+        self.floor = add_floor(self.client)
+        self.container_body = add_container(self.client, self.config.container)
+        self.belt = Belt(self.client, self.config.belt)
+        self.arm = Arm(self.client, self.config.arm, DT_S)
+        self.camera = Camera(self.client, self.config.camera, self.scenario.camera, camera_rng)
+        self.speed = BeltSpeed(self.scenario.belt.speed_mps, belt_rng)
+        self.belt.set_speed(self.speed.value)
+        container = Container(self.config.container)
+        self.scorer = Scorer(self.client, self.arm, self.belt, container, DT_S)
+        self._cube_rng = cube_rng
+        self._next: CubeDraw = draw_cube(self.scenario.cubes, cube_rng)
+        self._next_at_travel = 0.0
+        self.tick = 0
+        self.cubes: list[CubeRecord] = []
+        self._closed = False
+
+    # -- time -----------------------------------------------------------------------------
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time in seconds."""
+        return self.tick * DT_S
+
+    @property
+    def spawning(self) -> bool:
+        """Whether the spawn window is still open."""
+        return self.tick < round(self.scenario.duration_s * 1000)
+
+    @property
+    def cap_tick(self) -> int:
+        """The tick at which the run is stopped whatever happens."""
+        return round((self.scenario.duration_s + CAP_EXTRA_S) * 1000)
+
+    @property
+    def finished(self) -> bool:
+        """Spawn window over and every cube has a final outcome, or the time cap reached."""
+        if self.tick >= self.cap_tick:
+            return True
+        return not self.spawning and all(c.final for c in self.cubes)
+
+    def step(self) -> None:
+        """Advance 1 ms: effector command, spawning, physics, belt, scoring."""
+        if self.tick >= self.cap_tick:
+            return
+        self.arm.actuate()
+        if self.spawning and self.belt.travel >= self._next_at_travel:
+            self._spawn()
+        p.stepSimulation(physicsClientId=self.client)
+        self.belt.advance(DT_S)
+        self.tick += 1
+        self.belt.set_speed(self.speed.advance(DT_S))
+        self.scorer.update(self.time_s)
+        if self.tick >= self.cap_tick:
+            self.scorer.stop(self.time_s)
+
+    def _spawn(self) -> None:
+        draw = self._next
+        cfg = self.config.belt
+        belt = self.belt
+        along = cfg.spawn_margin + draw.size_m / 2
+        lateral = np.array([-belt.direction[1], belt.direction[0], 0.0]) * draw.lateral_m
+        pos = belt.start + belt.direction * along + lateral
+        pos[2] = belt.top + draw.size_m / 2 + 1e-4
+        spec = self.scenario.cubes
+        mass = spec.density_kgm3 * draw.size_m**3
+        body = create_cube_body(
+            self.client, draw, pos, cfg.pose.rpy[2], belt.direction * belt.speed, mass,
+            spec.friction,
+        )
+        record = CubeRecord(
+            id=len(self.cubes), color=draw.color, target=draw.target, size_m=draw.size_m,
+            spawn_s=self.time_s, yaw_deg=draw.yaw_deg, lateral_m=draw.lateral_m,
+            mass_kg=mass, rgb=draw.rgb,
+        )
+        self.cubes.append(record)
+        self.scorer.add(record, body)
+        self._next = draw_cube(spec, self._cube_rng)
+        self._next_at_travel = belt.travel + self._next.gap_m
+
+    # -- device interfaces --------------------------------------------------------------------
+
+    def apply_effector(self, m_dp: np.ndarray, w_e: float) -> None:
+        """Real effector input: motor increments (motor rad) and gripper opening (m);
+        takes effect from the next step."""
+        self.arm.command(m_dp, w_e)
+
+    def read_effector(self) -> dict[str, Any]:
+        """Real effector output: {"m_c": motor positions (6,), "w_c": opening (m)}."""
+        return self.arm.read()
+
+    def read_camera(self) -> np.ndarray | None:
+        """Real receptor output: the RGB frame rendered now, or None if it is lost."""
+        return self.camera.read()
+
+    def camera_intrinsics(self) -> np.ndarray:
+        """The camera's 3x3 pinhole matrix K."""
+        return self.camera.intrinsics()
+
+    def camera_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Camera position and rotation in frame 0 (x right, y down, z forward)."""
+        return self.camera.pose()
+
+    # -- ground truth, reports, videos ----------------------------------------------------
+
+    @property
+    def belt_speed(self) -> float:
+        """Ground-truth belt speed (m/s) for the coming step; not an agent channel."""
+        return self.belt.speed
+
+    def cube_pose(self, cube_id: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """Ground-truth position and 3x3 rotation of a cube that is still simulated."""
+        body = self.scorer.body_of(cube_id)
+        if body is None:
+            return None
+        pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        return np.array(pos), np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+
+    def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ground-truth TCP position and rotation in frame 0."""
+        return self.arm.tcp_pose()
+
+    def render_side_view(self, width: int, height: int) -> np.ndarray:
+        """An (H, W, 3) uint8 view of the whole cell for videos (not an agent channel)."""
+        look_at = np.array([0.0, 0.15, 0.15])
+        show_floor(self.client, self.floor, True)
+        try:
+            return side_view(self.client, width, height, look_at)
+        finally:
+            show_floor(self.client, self.floor, False)
+
+    def summary(self) -> dict[str, Any]:
+        """Counts by target flag and outcome, plus every cube's record."""
+        targets = [c for c in self.cubes if c.target]
+        others = [c for c in self.cubes if not c.target]
+        return {
+            "seed": self.seed,
+            "time_s": self.time_s,
+            "finished": self.finished,
+            "targets_spawned": len(targets),
+            "targets_binned": sum(c.outcome == "binned" for c in targets),
+            "targets_missed": sum(c.outcome == "missed" for c in targets),
+            "targets_dropped": sum(c.outcome == "dropped" for c in targets),
+            "non_targets_spawned": len(others),
+            "non_targets_binned": sum(c.outcome == "binned" for c in others),
+            "cubes": [c.as_dict() for c in self.cubes],
+        }
+
+    def close(self) -> None:
+        """Disconnect the physics client (safe to call twice)."""
+        if not self._closed:
+            p.disconnect(physicsClientId=self.client)
+            self._closed = True
+
+    def __enter__(self) -> ConveyorCell:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _check_fits(config: CellConfig, scenario: Scenario) -> None:
+    """Refuse a scenario whose cubes would not fit on this belt."""
+    spec = scenario.cubes
+    reach = max(abs(v) for v in spec.lateral_m) + spec.max_size() * 0.7072
+    if reach > config.belt.width / 2:
+        raise ValueError(
+            f"cubes reach {reach:.3f} m from the belt's centre line, "
+            f"beyond its half-width {config.belt.width / 2:.3f} m"
+        )

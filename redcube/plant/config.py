@@ -1,0 +1,171 @@
+"""The cell's configuration: where everything stands and how the devices are tuned.
+
+World frame 0: z up, floor at z = 0, the arm's base at the origin. The belt runs along
+world +x at y = 0.40, its top 0.10 m above the floor; the camera looks straight down at
+the upstream half of the belt from 0.45 m above it; the container stands on the floor
+beside the belt's downstream end. Every field has a default (the geometry documented in
+docs/plant.md); a config is validated strictly (unknown keys are refused).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+ASSETS = Path(__file__).resolve().parent / "assets"
+ARM_URDF = ASSETS / "arm.urdf"
+JOINT_NAMES = (
+    "shoulder_pan_joint",
+    "shoulder_lift_joint",
+    "elbow_joint",
+    "wrist_1_joint",
+    "wrist_2_joint",
+    "wrist_3_joint",
+)
+FINGER_JOINT_NAMES = ("finger_left_joint", "finger_right_joint")
+TCP_FRAME = "tcp"
+MAX_OPENING_M = 0.085
+"""Largest gripper opening: both fingers at their 0.0425 m limit."""
+
+Vec3 = tuple[float, float, float]
+Vec6 = tuple[float, float, float, float, float, float]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Pose(_Strict):
+    """A frame in world frame 0: position (m) and roll-pitch-yaw (rad, URDF convention:
+    R = Rz(yaw) · Ry(pitch) · Rx(roll))."""
+
+    xyz: Vec3 = (0.0, 0.0, 0.0)
+    rpy: Vec3 = (0.0, 0.0, 0.0)
+
+    def rotation(self) -> np.ndarray:
+        """The 3x3 rotation matrix of this pose."""
+        r, p, y = self.rpy
+        cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
+                                  math.cos(y), math.sin(y))
+        return np.array(
+            [
+                [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                [-sp, cp * sr, cp * cr],
+            ]
+        )
+
+
+class ArmConfig(_Strict):
+    """The real effector: base pose, motor gearing, servo tuning, gripper force."""
+
+    base: Pose = Pose()
+    urdf_path: str = str(ARM_URDF)
+    joint_names: tuple[str, ...] = JOINT_NAMES
+    finger_joint_names: tuple[str, str] = FINGER_JOINT_NAMES
+    tcp_frame: str = TCP_FRAME
+    gear_ratios: Vec6 = (100.0, 100.0, 100.0, 100.0, 100.0, 100.0)
+    home_q: Vec6 = (1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498)
+    """Joint angles (rad) at start: TCP at (-0.05, 0.40, 0.30) pointing down, its x along
+    world +x, just downstream of the camera's view so the arm does not occlude it."""
+    position_gain: float = Field(default=0.3, gt=0.0, le=1.0)
+    velocity_gain: float = Field(default=1.0, ge=0.0, le=2.0)
+    finger_force_n: float = Field(default=20.0, gt=0.0, le=200.0)
+    """Squeeze force of each finger's drive; the grasp holds while
+    2 · mu_finger · mu_cube · F >= m · (g + a)."""
+    finger_speed_mps: float = Field(default=0.1, gt=0.0, le=1.0)
+    """Speed of each finger (the opening changes twice as fast)."""
+    finger_friction: float = Field(default=1.0, gt=0.0, le=2.0)
+    gear_erp: float = Field(default=0.1, gt=0.0, le=1.0)
+    gear_max_force_n: float = Field(default=20.0, gt=0.0, le=500.0)
+
+    @model_validator(mode="after")
+    def _check(self) -> ArmConfig:
+        if len(self.joint_names) != 6:
+            raise ValueError("joint_names: the arm has six joints")
+        if any(g <= 0 for g in self.gear_ratios):
+            raise ValueError("gear_ratios: every ratio must be positive")
+        return self
+
+
+class BeltConfig(_Strict):
+    """The belt: `pose` is the centre of its top surface, x along the direction of travel
+    (only yaw may be non-zero: the belt is level); its height is pose z."""
+
+    pose: Pose = Pose(xyz=(-0.10, 0.40, 0.10))
+    length: float = Field(default=1.10, gt=0.2, le=5.0)
+    width: float = Field(default=0.24, gt=0.05, le=1.0)
+    slat_pitch: float = Field(default=0.05, gt=0.005, le=0.2)
+    slat_thickness: float = Field(default=0.02, gt=0.001, le=0.1)
+    friction: float = Field(default=0.8, gt=0.0, le=2.0)
+    spawn_margin: float = Field(default=0.04, ge=0.0, le=0.5)
+    """Gap between the belt's start and the upstream face of a newly spawned cube."""
+
+    @model_validator(mode="after")
+    def _check(self) -> BeltConfig:
+        if self.pose.rpy[0] != 0.0 or self.pose.rpy[1] != 0.0:
+            raise ValueError("belt pose: roll and pitch must be 0 (the belt is level)")
+        return self
+
+
+class ContainerConfig(_Strict):
+    """An open box on the floor: `pose` is the centre of its inside bottom face."""
+
+    pose: Pose = Pose(xyz=(0.35, -0.15, 0.0))
+    inner_size: tuple[float, float] = (0.30, 0.30)
+    wall_height: float = Field(default=0.12, gt=0.02, le=1.0)
+    wall_thickness: float = Field(default=0.01, gt=0.002, le=0.1)
+
+
+class CameraConfig(_Strict):
+    """A pinhole RGB camera. `pose` is the optical frame in OpenCV convention (x right,
+    y down, z forward); the default looks straight down with image rows along the belt."""
+
+    width: int = Field(default=640, ge=16, le=4096)
+    height: int = Field(default=480, ge=16, le=4096)
+    fov_deg: float = Field(default=45.0, gt=1.0, lt=170.0)
+    """Vertical field of view."""
+    pose: Pose = Pose(xyz=(-0.25, 0.40, 0.55), rpy=(math.pi, 0.0, math.pi / 2))
+    near: float = Field(default=0.05, gt=0.0)
+    far: float = Field(default=2.0, gt=0.0)
+
+    @model_validator(mode="after")
+    def _check(self) -> CameraConfig:
+        if self.far <= self.near:
+            raise ValueError("camera: far must be greater than near")
+        return self
+
+
+class PhysicsConfig(_Strict):
+    """Solver settings; the step is fixed at 1 ms (see physics.py for the measurements)."""
+
+    solver_iterations: int = Field(default=50, ge=1, le=500)
+    gravity: float = Field(default=-9.81, le=0.0, ge=-20.0)
+
+
+class CellConfig(_Strict):
+    """Everything about the cell that is not the scenario: geometry, devices, physics."""
+
+    arm: ArmConfig = ArmConfig()
+    belt: BeltConfig = BeltConfig()
+    container: ContainerConfig = ContainerConfig()
+    camera: CameraConfig = CameraConfig()
+    physics: PhysicsConfig = PhysicsConfig()
+
+    @property
+    def urdf_path(self) -> str:
+        """The arm's URDF (primitives only; loads in PyBullet and Pinocchio)."""
+        return self.arm.urdf_path
+
+    @property
+    def tcp_frame(self) -> str:
+        """Name of the TCP link/frame: grasp centre, z out of the gripper."""
+        return self.arm.tcp_frame
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The six arm joints in motor order (m_c[i] belongs to joint_names[i])."""
+        return self.arm.joint_names
