@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from redcube import __version__
+from redcube.cli import diagram as diagram_cmd
 from redcube.cli import run as run_cmd
 from redcube.cli import trace_cmd
 from redcube.cli import validate as validate_cmd
@@ -37,3 +38,4 @@ app.command("validate")(validate_cmd.validate)
 app.command("schema")(validate_cmd.schema)
 app.command("run")(run_cmd.run)
 app.add_typer(trace_cmd.app, name="trace")
+app.command("diagram")(diagram_cmd.diagram)

@@ -1,0 +1,64 @@
+"""`redcube diagram SPEC`: structure, FSM and data-flow diagrams of a spec, as files."""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, fail, out, print_diagnostics
+from redcube.export.diagrams import VIEWS, ExportError, diagrams, write_diagrams
+from redcube.spec.load import check_spec
+
+
+class View(StrEnum):
+    structure = "structure"
+    fsm = "fsm"
+    dfd = "dfd"
+    all = "all"
+
+
+class Format(StrEnum):
+    dot = "dot"
+    mermaid = "mermaid"
+    svg = "svg"
+    png = "png"
+
+
+FORMAT_HELP = "dot and mermaid are text; svg and png need Graphviz's dot program."
+
+
+def diagram(
+    spec: Annotated[Path, typer.Argument(help="The spec file to draw.", metavar="SPEC")],
+    view: Annotated[View, typer.Option("--view", help="Which diagrams.")] = View.all,
+    fmt: Annotated[Format, typer.Option("--format", "-f", help=FORMAT_HELP)] = Format.dot,
+    out_dir: Annotated[Path, typer.Option("--out", "-o", help="Folder to write into.",
+                                          metavar="DIR")] = Path("diagrams"),
+) -> None:
+    """Write one diagram file per view and subsystem/behaviour; print their paths.
+
+    A spec with errors still gives the diagrams of its valid parts, then its errors and exit 1.
+    """
+    result = check_spec(spec)
+    if result.system is None:
+        print_diagnostics(result.diagnostics)
+        raise typer.Exit(EXIT_INVALID)
+    views = VIEWS if view is View.all else (view.value,)
+    try:
+        written = write_diagrams(diagrams(result.system, views), out_dir, fmt.value)
+    except ExportError as exc:
+        print_diagnostics(result.diagnostics)
+        raise fail(str(exc)) from None
+    for path in written.paths:
+        out.print(str(path), markup=False)
+    for warning in written.warnings:
+        err.print(f"warning: {warning}", markup=False)
+    print_diagnostics(result.diagnostics)
+    if not result.ok:
+        n = len(result.errors)
+        err.print(f"{spec}: invalid ({n} error{'s' * (n != 1)}); the diagrams show the parts "
+                  "that are valid", markup=False)
+        raise typer.Exit(EXIT_INVALID)
+    raise typer.Exit(EXIT_OK)

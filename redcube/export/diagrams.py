@@ -1,0 +1,140 @@
+"""Which diagrams a System has, what their files are called, and writing them.
+
+File names (one file per view and subsystem/behaviour, the extension by format):
+- `structure.<ext>`: the whole system;
+- `fsm_<subsystem>.<ext>`: one per subsystem;
+- `dfd_<subsystem>_<behaviour>.<ext>`: one per behaviour that has transition functions.
+
+`dot` and `mermaid` are plain text and always written. `svg`, `png` (and `pdf`, which the
+LaTeX description uses) are rendered from the DOT text by Graphviz's `dot` program when it
+is installed; when it is not, the DOT files are written instead and the result says why.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from redcube.errors import RedcubeError
+from redcube.export.dfd import dfd_graph
+from redcube.export.dot import to_dot
+from redcube.export.graph import Graph
+from redcube.export.mermaid import to_mermaid
+from redcube.export.views import fsm_graph, structure_graph
+from redcube.spec import ir
+
+VIEWS = ("structure", "fsm", "dfd")
+TEXT_FORMATS = {"dot": ".dot", "mermaid": ".mmd"}
+RENDERED_FORMATS = {"svg": ".svg", "png": ".png", "pdf": ".pdf"}
+DOT_TIMEOUT_S = 60
+
+
+class ExportError(RedcubeError):
+    """A diagram could not be written or rendered (unwritable folder, `dot` refused it)."""
+
+
+@dataclass(frozen=True)
+class Diagram:
+    """One drawn view: `name` is the file stem."""
+
+    view: str
+    name: str
+    graph: Graph
+    subsystem: str | None = None
+    behaviour: str | None = None
+
+
+@dataclass
+class WriteResult:
+    paths: list[Path] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+
+def diagrams(system: ir.System, views: Iterable[str] = VIEWS) -> list[Diagram]:
+    """Every diagram of the requested views, in a fixed order: structure, FSMs, DFDs."""
+    wanted = set(views)
+    out: list[Diagram] = []
+    if "structure" in wanted:
+        out.append(Diagram("structure", "structure", structure_graph(system)))
+    subs = system.subsystems()
+    if "fsm" in wanted:
+        out += [Diagram("fsm", f"fsm_{s.name}", fsm_graph(s), s.name) for s in subs]
+    if "dfd" in wanted:
+        for s in subs:
+            for b in s.behaviours.values():
+                if b.transitions:
+                    g = dfd_graph(s, b)
+                    out.append(Diagram("dfd", g.name, g, s.name, b.name))
+    return out
+
+
+def render_text(diagram: Diagram, fmt: str) -> str:
+    """The diagram as DOT or Mermaid text."""
+    if fmt == "dot":
+        return to_dot(diagram.graph)
+    if fmt == "mermaid":
+        return to_mermaid(diagram.graph)
+    raise ValueError(f"not a text format: {fmt!r}")
+
+
+def dot_program() -> str | None:
+    """The path of Graphviz's `dot`, or None when it is not installed."""
+    return shutil.which("dot")
+
+
+def _write(path: Path, text: str) -> Path:
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise ExportError(f"cannot write {path}: {exc.strerror or exc}") from exc
+    return path
+
+
+def prepare_folder(folder: Path) -> None:
+    """Create `folder` (and parents); ExportError when that is impossible."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        reason = exc.strerror or exc
+        raise ExportError(f"cannot create the output folder {folder}: {reason}") from exc
+    if not folder.is_dir():
+        raise ExportError(f"the output path {folder} is not a folder")
+
+
+def render_with_dot(dot_file: Path, fmt: str, program: str) -> Path:
+    """Run `dot -T<fmt>` on a written DOT file; the output lies beside it."""
+    target = dot_file.with_suffix(RENDERED_FORMATS[fmt])
+    try:
+        run = subprocess.run([program, f"-T{fmt}", str(dot_file), "-o", str(target)],
+                             capture_output=True, text=True, timeout=DOT_TIMEOUT_S, check=False)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise ExportError(f"Graphviz could not render {dot_file}: {exc}") from exc
+    if run.returncode != 0:
+        raise ExportError(f"Graphviz refused {dot_file}: {run.stderr.strip()}")
+    return target
+
+
+def write_diagrams(items: list[Diagram], folder: Path, fmt: str) -> WriteResult:
+    """Write every diagram into `folder` in `fmt`; returns the paths written, in order."""
+    if fmt not in TEXT_FORMATS and fmt not in RENDERED_FORMATS:
+        raise ValueError(f"unknown format {fmt!r}")
+    prepare_folder(folder)
+    result = WriteResult()
+    if fmt in TEXT_FORMATS:
+        for d in items:
+            path = folder / f"{d.name}{TEXT_FORMATS[fmt]}"
+            result.paths.append(_write(path, render_text(d, fmt)))
+        return result
+    program = dot_program()
+    if program is None:
+        result.warnings.append(
+            f"Graphviz's `dot` program is not installed, so no {fmt.upper()} was rendered; "
+            "the DOT files were written instead (install Graphviz, e.g. `apt-get install "
+            f"graphviz`, then run `dot -T{fmt} FILE.dot -o FILE.{fmt}`)")
+    for d in items:
+        dot_file = _write(folder / f"{d.name}.dot", render_text(d, "dot"))
+        result.paths.append(render_with_dot(dot_file, fmt, program) if program else dot_file)
+    return result
