@@ -35,10 +35,24 @@ devices:
     symbol: E_1
     meaning: the 6-DOF arm with its two-finger gripper, under joint position servos
     inputs:
-      m_dp: {type: vector, size: 6, unit: rad, symbol: "m_{d'}", meaning: desired increments of the motor shaft positions}
-      w_e: {type: float, unit: m, symbol: w_e, meaning: gripper opening to command}
+      m_dp:
+        type: vector
+        size: 6
+        unit: rad
+        symbol: "m_{d'}"
+        meaning: "desired increments of the motor shaft positions"
+      w_e:
+        type: float
+        unit: m
+        symbol: "w_e"
+        meaning: "gripper opening to command"
     outputs:
-      m_c: {type: vector, size: 6, unit: rad, symbol: m_c, meaning: current motor shaft positions}
+      m_c:
+        type: vector
+        size: 6
+        unit: rad
+        symbol: "m_c"
+        meaning: "current motor shaft positions"
       w_c:
         type: float
         unit: m
@@ -46,18 +60,25 @@ devices:
         meaning: measured gripper opening
         extension: lets the agent tell a grasp that closed on nothing
     params:
-      gear_ratios: [100, 100, 100, 100, 100, 100]
+      gear_ratios: &gear_ratios [100, 100, 100, 100, 100, 100]
   R1:
     kind: real_receptor
     period_ms: 40
     symbol: R_1
     meaning: the RGB camera above the belt
     outputs:
-      image: {type: image, shape: [480, 640, 3], symbol: "{}^{C}I_{RGB}", meaning: the camera image}
+      image:
+        type: image
+        shape: [480, 640, 3]
+        symbol: "{}^{C}I_{RGB}"
+        meaning: "the camera image"
     params:
       width: 640
       height: 480
       fov_deg: 45
+      # The camera's optical frame (x right, y down, z forward) in frame 0: 0.45 m above
+      # the belt's upstream half, looking straight down.
+      pose: &T_0_C {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}
 
 agents:
   a1:
@@ -75,26 +96,41 @@ agents:
           T_0_P:
             type: pose
             symbol: "{}^{0}T_{P}"
-            meaning: pose of the container in the global frame
-            init: {xyz: [0.0, -0.55, 0.25], rpy: [0, 0, 0]}
+            meaning: pose of the container in the global frame (centre of its inside bottom)
+            init: {xyz: [0.35, -0.15, 0.0], rpy: [0, 0, 0]}
           T_0_C:
             type: pose
             symbol: "{}^{0}T_{C}"
             meaning: pose of the camera in the global frame
-            init: {xyz: [0.55, 0.0, 0.75], rpy_deg: [180, 0, -90]}
+            init: *T_0_C
           T_EG_d:
             type: pose
             symbol: "{}^{E}_{G}T_d"
-            meaning: desired pose of the object relative to the gripper (the grasp pose)
-            init: identity
+            meaning: desired pose of the object relative to the gripper (the grasp pose; cube centre at the TCP, its z up)
+            init: {xyz: [0, 0, 0], rpy_deg: [180, 0, 0]}
           T_EP_d:
             type: pose
             symbol: "{}^{E}_{P}T_d"
-            meaning: desired pose of the container relative to the gripper (the release pose)
+            meaning: desired pose of the container relative to the gripper (the release pose, 0.25 m above its bottom)
             init: {xyz: [0.0, 0.0, 0.25], rpy_deg: [180, 0, 0]}
-          k: {type: float, unit: m, symbol: k, meaning: closing margin of the gripper, init: 0.004}
-          w_max: {type: float, unit: m, symbol: "w_{max}", meaning: maximum gripper opening, init: 0.08}
-          w_p: {type: float, unit: m, symbol: w_p, meaning: previous commanded gripper opening, init: 0.08}
+          k:
+            type: float
+            unit: m
+            symbol: "k"
+            meaning: "closing margin of the gripper"
+            init: 0.01
+          w_max:
+            type: float
+            unit: m
+            symbol: "w_{max}"
+            meaning: "maximum gripper opening"
+            init: 0.08
+          w_p:
+            type: float
+            unit: m
+            symbol: "w_p"
+            meaning: "previous commanded gripper opening"
+            init: 0.08
           n_d:
             type: int
             symbol: n_d
@@ -106,6 +142,73 @@ agents:
             symbol: STATUS
             meaning: FREE (picking, or idle) or BUSY (carrying the picked object)
             init: FREE
+          u_prev:
+            type: pose
+            symbol: "{}^{E}T_{d',c}^{prev}"
+            meaning: the previous command, still being made when the next is computed
+            init: identity
+            extension: the gripper pose c1 receives is one control step old; adding the command in flight predicts where it is now
+          track_p:
+            type: vector
+            size: 3
+            unit: m
+            symbol: "\\hat p_G"
+            meaning: the tracked cube's position in frame 0 at its last measurement
+            init: [0, 0, 0]
+            extension: the cube moves between camera frames and is hidden by the gripper near the grasp, so c1 tracks it
+          track_v:
+            type: vector
+            size: 3
+            unit: m/s
+            symbol: "\\hat v_G"
+            meaning: the belt velocity estimated from successive measurements (no encoder)
+            init: [0, 0, 0]
+            extension: feeds the belt's motion forward so the gripper tracks without lag
+          track_t:
+            type: float
+            unit: s
+            symbol: "\\hat t_G"
+            meaning: "time of the last accepted measurement"
+            init: -1.0
+            extension: "ages the track"
+          track_w:
+            type: float
+            unit: m
+            symbol: "\\hat w"
+            meaning: "the cube's width averaged over measurements"
+            init: 0.0
+            extension: "one noisy frame must not set the grip"
+          track_n:
+            type: int
+            symbol: "\\hat n"
+            meaning: "measurements in the track (0 - no track)"
+            init: 0
+            extension: "starts a new track for each cube"
+          closing:
+            type: bool
+            symbol: "c_{cl}"
+            meaning: "the gripper is closing on the cube"
+            init: false
+            extension: "real fingers take time to close; the grasp latches"
+          releasing:
+            type: bool
+            symbol: "c_{rl}"
+            meaning: "the gripper is opening over the container"
+            init: false
+            extension: "real fingers take time to open; the release latches"
+          give_up:
+            type: bool
+            symbol: "g"
+            meaning: "Pick gives up this cube (lost, out of reach, or the grasp closed on nothing)"
+            init: false
+            extension: "the seed's Pick has no way out but a grasp"
+          w_c_prev:
+            type: float
+            unit: m
+            symbol: "w_c^{prev}"
+            meaning: "the measured opening one step ago"
+            init: 0.08
+            extension: "a grasp holds when the closing fingers stall"
         inputs:
           x_r:
             from: r1_1.y_c
@@ -114,16 +217,26 @@ agents:
           x_e:
             from: e1_1.y_c
             symbol: "{}^{c}x_{e}"
-            meaning: the gripper's pose, from the virtual effector
+            meaning: the gripper's pose and opening, from the virtual effector
         outputs:
           y_e:
             to: e1_1.x_c
             symbol: "{}^{c}y_{e}"
             meaning: the command to the virtual effector
             fields:
-              T_E_dpc: {type: pose, symbol: "{}^{E}T_{d',c}", meaning: "relative motion to make, in the current gripper frame"}
-              n_d: {type: int, symbol: n_d, meaning: in how many effector steps to make it}
-              w_e: {type: float, unit: m, symbol: w_e, meaning: gripper opening to command}
+              T_E_dpc:
+                type: pose
+                symbol: "{}^{E}T_{d',c}"
+                meaning: "relative motion to make, in the current gripper frame"
+              n_d:
+                type: int
+                symbol: "n_d"
+                meaning: "in how many effector steps to make it"
+              w_e:
+                type: float
+                unit: m
+                symbol: "w_e"
+                meaning: "gripper opening to command"
         behaviours:
           Idle:
             meaning: no cube to pick and nothing carried; hold still
@@ -135,32 +248,59 @@ agents:
                   T_E_dpc: {value: identity}
                   n_d: n_d
                   w_e: w_p
+              - target: memory
+                extension: no command in flight after a still one
+                set: {u_prev: {value: identity}}
           Pick:
             meaning: approach the seen cube and close the gripper on it
             initial: new(x_r) and STATUS == FREE
-            terminal: STATUS == BUSY
+            terminal: STATUS == BUSY or give_up
             transitions:
               - target: y_e
                 blocks:
+                  - call: redcube.agents.a1.grasp:predict_gripper
+                    label: gripper pose now
+                    extension: compensates the effector's one-step report delay
+                    in: {X_0E: x_e.T_0E_c}
+                  - call: redcube.agents.a1.tracking:track_cube
+                    label: track the cube, predict it
+                    extension: velocity estimate and prediction, see track_p
+                    in: {X_0C: T_0_C, X_CG: x_r.T_CG_c, t_img: x_r.t_img, w: x_r.w, p: track_p, v: track_v,
+                         t_p: track_t, w_f: track_w, n: track_n}
+                    params: {gain_v: 0.3, gate_m: 0.03, lead_s: 0.01, max_speed: 0.2}
                   - call: redcube.agents.a1.control:object_in_gripper
                     label: object in the gripper frame
-                    in: {X_0E: x_e.T_0E_c, X_0C: T_0_C, X_CG: x_r.T_CG_c}
-                  - call: redcube.agents.a1.control:pose_error
+                    in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}
+                  - call: redcube.agents.a1.tracking:pose_error_mod90
                     label: error
+                    extension: a cube can be grasped at four yaws; the nearest is taken
                     in: {X_current: X_EG, X_desired: T_EG_d}
-                  - call: redcube.agents.a1.control:regulator
+                  - call: redcube.agents.a1.tracking:approach_from_above
+                    label: approach from above
+                    extension: the fingers come down only once over the cube, so they hit neither cube nor belt
+                    in: {X_0E: X_0E_hat}
+                    params: {hover_m: 0.10, slope: 2.0, yaw_slope_m_per_rad: 0.2}
+                  - call: redcube.agents.a1.tracking:tracking_regulator
                     label: regulator R
-                    extension: the seed leaves R open; it limits the tip to 1 cm per step and returns the identity within a tolerance
-                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.001, tolerance_rad: 0.0175}
-                  - call: redcube.agents.a1.control:grip_on_arrival
+                    extension: R for a moving target; 'arrived' stands for the seed's zero motion
+                    in: {error: target, v: v_next, X_0E: X_0E_hat}
+                    params: {period_s: 0.01, max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002,
+                             tolerance_rad: 0.035, gain: 0.6}
+                  - call: redcube.agents.a1.grasp:grip
                     label: gripper
-                    in: {w: x_r.w}
+                    in: {w: w_next}
                 set: {T_E_dpc: motion, n_d: n_d, w_e: w_e}
               - target: memory
                 blocks:
-                  - call: redcube.agents.a1.control:busy_on_arrival
+                  - call: redcube.agents.a1.grasp:pick_status
                     label: status
-                set: {STATUS: STATUS, w_p: w_e}
+                    in: {closing: closing_next, w_c: x_e.w_c, w: w_next, t_p: t_p_next, n: n_next}
+                    params: {stall_m: 0.0003, empty_m: 0.002, lost_after_s: 1.0, x_max: 0.40}
+                  - call: redcube.agents.a1.grasp:remember
+                    label: command in flight
+                set: {STATUS: STATUS, w_p: w_e, give_up: give_up, closing: closing_after, releasing: {value: false},
+                      track_p: p_next, track_v: v_next, track_t: t_p_next, track_w: w_next, track_n: n_after,
+                      w_c_prev: x_e.w_c, u_prev: u}
           Place:
             meaning: carry the cube over the container and drop it
             initial: STATUS == BUSY
@@ -168,23 +308,38 @@ agents:
             transitions:
               - target: y_e
                 blocks:
+                  - call: redcube.agents.a1.grasp:predict_gripper
+                    label: gripper pose now
+                    in: {X_0E: x_e.T_0E_c}
                   - call: redcube.agents.a1.control:container_in_gripper
                     label: container in the gripper frame
-                    in: {X_0E: x_e.T_0E_c, X_0P: T_0_P}
+                    in: {X_0E: X_0E_hat, X_0P: T_0_P}
                   - call: redcube.agents.a1.control:pose_error
                     label: error
                     in: {X_current: X_EP, X_desired: T_EP_d}
+                  - call: redcube.agents.a1.tracking:lift_first
+                    label: lift first
+                    extension: the cube is lifted clear of the belt before it travels sideways
+                    in: {X_0E: X_0E_hat}
+                    params: {safe_z: 0.30, near_m: 0.05}
                   - call: redcube.agents.a1.control:regulator
                     label: regulator R
-                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.001, tolerance_rad: 0.0175}
-                  - call: redcube.agents.a1.control:release_on_arrival
+                    extension: the seed leaves R open; it limits the tip to 1 cm per step and returns the identity within a tolerance
+                    in: {error: target}
+                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.005, tolerance_rad: 0.05, gain: 0.7}
+                  - call: redcube.agents.a1.grasp:release
                     label: gripper
                 set: {T_E_dpc: motion, n_d: n_d, w_e: w_e}
               - target: memory
                 blocks:
-                  - call: redcube.agents.a1.control:free_on_arrival
+                  - call: redcube.agents.a1.grasp:place_status
                     label: status
-                set: {STATUS: STATUS, w_p: w_e}
+                    in: {releasing: releasing_next, w_c: x_e.w_c}
+                    params: {open_m: 0.004, empty_m: 0.002}
+                  - call: redcube.agents.a1.grasp:remember
+                    label: command in flight
+                set: {STATUS: STATUS, w_p: w_e, releasing: releasing_next, u_prev: u, w_c_prev: x_e.w_c,
+                      track_n: {value: 0}, closing: {value: false}}
 
       e1_1:
         kind: virtual_effector
@@ -198,9 +353,14 @@ agents:
             size: 6
             unit: rad
             symbol: \Theta_p
-            meaning: previous joint positions (the seed of inverse kinematics)
-            init: [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0]
-          w_p: {type: float, unit: m, symbol: w_p, meaning: previous gripper opening, init: 0.08}
+            meaning: previous joint positions (the seed of inverse kinematics); the arm's home pose at start
+            init: [1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498]
+          w_p:
+            type: float
+            unit: m
+            symbol: "w_p"
+            meaning: "previous gripper opening"
+            init: 0.08
         inputs:
           x_c:
             from: c1.y_e
@@ -209,14 +369,23 @@ agents:
           x_E:
             from: E1
             symbol: "{}^{e}x_{E}"
-            meaning: the arm's motor positions
+            meaning: the arm's motor positions and gripper opening
         outputs:
           y_c:
             to: c1.x_e
             symbol: "{}^{e}y_{c}"
-            meaning: the gripper's pose, to c1
+            meaning: the gripper's pose and opening, to c1
             fields:
-              T_0E_c: {type: pose, symbol: "{}^{0}_{E}T_c", meaning: current absolute Cartesian pose of the gripper}
+              T_0E_c:
+                type: pose
+                symbol: "{}^{0}_{E}T_c"
+                meaning: "current absolute Cartesian pose of the gripper"
+              w_c:
+                type: float
+                unit: m
+                symbol: "w_c"
+                meaning: "measured gripper opening"
+                extension: "tells c1 when a grasp holds or closed on nothing"
           y_E:
             to: E1
             symbol: "{}^{e}y_{E}"
@@ -237,7 +406,7 @@ agents:
                   - call: redcube.agents.a1.effector:forward_kinematics
                     label: forward kinematics
                     in: {theta: theta_p}
-                set: {T_0E_c: T_0E}
+                set: {T_0E_c: T_0E, w_c: x_E.w_c}
           Move:
             meaning: make the commanded motion in n_d steps
             initial: new(x_c)
@@ -248,9 +417,10 @@ agents:
                   - call: redcube.agents.a1.effector:inverse_kinematics_step
                     label: share of the motion, inverse kinematics
                     in: {motion: x_c.T_E_dpc, n_d: x_c.n_d}
+                    params: {iterations: 2, one_step_error: 0.01, damping: 1.0e-9}
                   - call: redcube.agents.a1.effector:joints_to_motors
                     label: joint to motor conversion
-                    params: {gear_ratios: [100, 100, 100, 100, 100, 100]}
+                    params: {gear_ratios: *gear_ratios}
                 set: {m_dp: m_dp, w_e: x_c.w_e}
               - target: memory
                 set: {theta_p: theta_d, w_p: x_c.w_e}
@@ -260,8 +430,8 @@ agents:
                   - call: redcube.agents.a1.effector:motors_to_pose
                     label: motor to joint conversion, forward kinematics
                     in: {m: x_E.m_c}
-                    params: {gear_ratios: [100, 100, 100, 100, 100, 100]}
-                set: {T_0E_c: T_0E}
+                    params: {gear_ratios: *gear_ratios}
+                set: {T_0E_c: T_0E, w_c: x_E.w_c}
 
       r1_1:
         kind: virtual_receptor
@@ -282,8 +452,21 @@ agents:
             symbol: "{}^{r}y_{c}"
             meaning: the recognised red cube, to c1
             fields:
-              T_CG_c: {type: pose, symbol: "{}^{C}_{G}T_c", meaning: current pose of the red cube relative to the camera}
-              w: {type: float, unit: m, symbol: w, meaning: the cube's width}
+              T_CG_c:
+                type: pose
+                symbol: "{}^{C}_{G}T_c"
+                meaning: "current pose of the red cube relative to the camera"
+              w:
+                type: float
+                unit: m
+                symbol: "w"
+                meaning: "the cube's width"
+              t_img:
+                type: float
+                unit: s
+                symbol: "t_{img}"
+                meaning: "when the image was taken"
+                extension: "lets c1 age the measurement and estimate the belt speed"
         behaviours:
           Measure:
             meaning: find the red cube in every image
@@ -296,4 +479,4 @@ agents:
                   - call: redcube.agents.a1.receptor:measure_red_cube
                     label: red cube pose and width from the image
                     in: {image: x_R.image}
-                set: {T_CG_c: T_CG, w: w}
+                set: {T_CG_c: T_CG, w: w, t_img: t}

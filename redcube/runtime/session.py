@@ -57,7 +57,7 @@ def make_plant(system: ir.System, options: RunOptions) -> tuple[Plant | None, in
     if system.plant.model != "conveyor_cell":
         raise SpecError([Diagnostic(Location(system.file), f"unknown plant model '{system.plant.model}'",
                                     hint="the available plant is: conveyor_cell")])
-    from redcube.plant.adapter import make_conveyor_cell
+    from redcube.runtime.plants import make_conveyor_cell
 
     return make_conveyor_cell(system, options)
 

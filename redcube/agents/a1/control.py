@@ -54,8 +54,8 @@ def pose_error(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE3]:
 
 @transition_block(
     reads={"error": "pose"},
-    writes={"motion": "pose"},
-    params=("max_step_m", "max_step_rad", "tolerance_m", "tolerance_rad"),
+    writes={"motion": "pose", "arrived": "bool"},
+    params=("max_step_m", "max_step_rad", "tolerance_m", "tolerance_rad", "gain"),
     latex=r"{}^{E}T_{d',c} = R\left({}^{E}T_{d,c}\right)",
 )
 def regulator(
@@ -64,21 +64,24 @@ def regulator(
     max_step_rad: float = 0.03,
     tolerance_m: float = 0.001,
     tolerance_rad: float = 0.0175,
-) -> dict[str, pin.SE3]:
+    gain: float = 1.0,
+) -> dict[str, object]:
     """The regulator R: the share of the error allowed in one control step.
 
-    Translation and rotation are limited separately (the tip may move `max_step_m` per
-    step: 1 cm in 10 ms is the seed's 1 m/s). Within both tolerances the result is exactly
-    the identity, which is what the seed's "the motion is zero" tests.
+    It takes `gain` of the error, limited separately in translation and rotation (the tip
+    may move `max_step_m` per step: 1 cm in 10 ms is the seed's 1 m/s). Within both
+    tolerances the result is exactly the identity, which is what the seed's "the motion is
+    zero" tests; `arrived` says so.
     """
-    p = error.translation
-    rot_vec = pin.log3(error.rotation)
+    p = error.translation * gain
+    rot_vec = pin.log3(error.rotation) * gain
+    if (float(np.linalg.norm(error.translation)) <= tolerance_m
+            and float(np.linalg.norm(pin.log3(error.rotation))) <= tolerance_rad):
+        return {"motion": pin.SE3.Identity(), "arrived": True}
     dist, angle = float(np.linalg.norm(p)), float(np.linalg.norm(rot_vec))
-    if dist <= tolerance_m and angle <= tolerance_rad:
-        return {"motion": pin.SE3.Identity()}
     p_step = p * min(1.0, max_step_m / dist) if dist > 0 else p.copy()
     r_step = pin.exp3(rot_vec * min(1.0, max_step_rad / angle)) if angle > 0 else np.eye(3)
-    return {"motion": pin.SE3(r_step, p_step)}
+    return {"motion": pin.SE3(r_step, p_step), "arrived": False}
 
 
 @transition_block(

@@ -1,0 +1,85 @@
+"""Blocks of the virtual effector e1,1: relative Cartesian motions into motor increments.
+
+Move makes one command's motion in n_d steps: each step takes the n_d-th share of the
+motion on SE(3) (`exp6(log6(motion) / n_d)`) from where the previous step aimed, solves
+inverse kinematics for it by damped least squares warm-started from Θ_p, and converts the
+joint change to motor shaft increments with the gear ratios.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from redcube.agents.a1.kinematics import arm_model
+from redcube.blocks import transition_block
+
+
+def _gears(gear_ratios: list[float]) -> np.ndarray:
+    gears = np.asarray(gear_ratios, dtype=float)
+    if gears.shape != (6,) or not gears.all():
+        raise ValueError("gear_ratios must be six non-zero numbers")
+    return gears
+
+
+@transition_block(reads={}, writes={"m_dp": "vector[6]"}, latex=r"m_{d'} = 0")
+def hold() -> dict[str, np.ndarray]:
+    """No motion: zero motor increments."""
+    return {"m_dp": np.zeros(6)}
+
+
+@transition_block(reads={"theta": "vector[6]"}, writes={"T_0E": "pose"}, params=("urdf",),
+                  latex=r"{}^{0}_{E}T_c = \mathcal{K}(\Theta_p)")
+def forward_kinematics(theta: np.ndarray, urdf: str | None = None) -> dict[str, pin.SE3]:
+    """Gripper pose in frame 0 from joint positions (forward kinematics)."""
+    return {"T_0E": arm_model(urdf).fk(theta)}
+
+
+@transition_block(
+    reads={"motion": "pose", "n_d": "int", "theta_p": "vector[6]"},
+    writes={"theta_d": "vector[6]"},
+    params=("iterations", "one_step_error", "damping", "urdf"),
+    latex=r"\Theta_d = \mathcal{K}^{-1}\!\left(\mathcal{K}(\Theta_p)\,"
+          r"\exp\!\left(\tfrac{1}{n_d}\log {}^{E}T_{d',c}\right);\ \Theta_p\right)",
+)
+def inverse_kinematics_step(
+    motion: pin.SE3, n_d: int, theta_p: np.ndarray, iterations: int = 2, one_step_error: float = 0.01,
+    damping: float = 1e-9, urdf: str | None = None,
+) -> dict[str, np.ndarray]:
+    """Joint positions for this step's share of the relative motion, warm-started from Θ_p.
+
+    A further iteration runs only when the error before an iteration exceeded
+    `one_step_error` (a twist norm): a share of at most 1 mm and a few mrad from a warm start
+    converges in one, leaving an error of the order of its square.
+    """
+    arm = arm_model(urdf)
+    share = pin.exp6(pin.log6(motion) * (1.0 / max(n_d, 1)))
+    target = arm.fk(theta_p) * share
+    q = theta_p
+    for _ in range(iterations):
+        q, err = arm.ik_step(q, target, damping)
+        if err < one_step_error:
+            break  # Newton-like convergence: one iteration from so close leaves ~err² behind
+    return {"theta_d": q}
+
+
+@transition_block(
+    reads={"theta_d": "vector[6]", "theta_p": "vector[6]"},
+    writes={"m_dp": "vector[6]"},
+    params=("gear_ratios",),
+    latex=r"m_{d'} = G\,(\Theta_d - \Theta_p)",
+)
+def joints_to_motors(theta_d: np.ndarray, theta_p: np.ndarray, gear_ratios: list[float]) -> dict[str, np.ndarray]:
+    """Joint change to motor shaft increments (joint angle × gear ratio)."""
+    return {"m_dp": (np.asarray(theta_d) - np.asarray(theta_p)) * _gears(gear_ratios)}
+
+
+@transition_block(
+    reads={"m": "vector[6]"},
+    writes={"T_0E": "pose"},
+    params=("gear_ratios", "urdf"),
+    latex=r"{}^{0}_{E}T_c = \mathcal{K}(G^{-1} m_c)",
+)
+def motors_to_pose(m: np.ndarray, gear_ratios: list[float], urdf: str | None = None) -> dict[str, pin.SE3]:
+    """Gripper pose from motor positions: motor to joint conversion, then forward kinematics."""
+    return {"T_0E": arm_model(urdf).fk(np.asarray(m) / _gears(gear_ratios))}

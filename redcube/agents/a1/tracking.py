@@ -1,0 +1,165 @@
+"""Extensions of c1 the seed leaves open: tracking the moving cube and approaching it safely.
+
+The seed's Pick servos the gripper onto the cube's last measured pose. On a belt the cube
+keeps moving (up to 4 mm between camera frames) and the gripper hides it near the grasp, so
+c1 keeps a track of the cube in frame 0 — position, belt velocity, width, yaw, all from the
+camera alone — and predicts where the cube is at each control step. The approach keeps the
+fingers above a cone around the grasp pose, so they come down only once aligned, and never
+sweep through the cube or the belt.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from redcube.blocks import transition_block
+
+_Z = np.array([0.0, 0.0, 1.0])
+
+
+def _yaw(rotation: np.ndarray) -> float:
+    return math.atan2(rotation[1, 0], rotation[0, 0])
+
+
+@transition_block(
+    reads={"X_0C": "pose", "X_CG": "pose", "t_img": "float", "w": "float", "t": "float",
+           "p": "vector[3]", "v": "vector[3]", "t_p": "float", "w_f": "float", "n": "int", "closing": "bool"},
+    writes={"p_next": "vector[3]", "v_next": "vector[3]", "t_p_next": "float", "w_next": "float",
+            "n_next": "int", "X_0G": "pose", "X_CG_hat": "pose"},
+    params=("gain_v", "gate_m", "lead_s", "max_speed"),
+    latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
+)
+def track_cube(
+    X_0C: pin.SE3, X_CG: pin.SE3, t_img: float, w: float, t: float, p: np.ndarray, v: np.ndarray,
+    t_p: float, w_f: float, n: int, closing: bool, gain_v: float = 0.3, gate_m: float = 0.03,
+    lead_s: float = 0.01, max_speed: float = 0.2,
+) -> dict[str, object]:
+    """Fold a new camera measurement into the cube's track and predict its pose now + lead.
+
+    The prediction is given in frame 0 (`X_0G`) and in the camera frame (`X_CG_hat`), the
+    latter standing in for the seed's `^C_G T_c` in the object-in-gripper block.
+
+    A measurement is new when its image time is later than the track's. The first one (or
+    one farther than `gate_m` from the prediction, while not closing: another cube) starts a
+    track; later ones correct position and, filtered by `gain_v`, the belt velocity. Once
+    the gripper closes the track is coasted: near the grasp the gripper hides the cube.
+    """
+    X_0G_meas = X_0C * X_CG
+    p_next, v_next, t_next, w_next, n_next = np.array(p), np.array(v), t_p, w_f, n
+    if t_img > t_p:
+        measured = X_0G_meas.translation
+        predicted = p + v * (t_img - t_p)
+        jump = float(np.linalg.norm(measured - predicted))
+        if n == 0 or (jump > gate_m and not closing):
+            p_next, v_next, t_next, w_next, n_next = measured.copy(), np.zeros(3), t_img, w, 1
+        elif not closing:
+            dt = t_img - t_p
+            raw_v = (measured - p) / dt if dt > 0 else v
+            raw_v[2] = 0.0
+            v_next = v + gain_v * (raw_v - v) if n > 1 else raw_v
+            speed = float(np.linalg.norm(v_next))
+            if speed > max_speed:
+                v_next *= max_speed / speed
+            p_next, t_next = measured.copy(), t_img
+            w_next, n_next = w_f + (w - w_f) / min(n + 1, 10), n + 1
+    position = p_next + v_next * (t + lead_s - t_next)
+    X_0G = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, _yaw(X_0G_meas.rotation)), position)
+    return {"p_next": p_next, "v_next": v_next, "t_p_next": float(t_next), "w_next": float(w_next),
+            "n_next": int(n_next), "X_0G": X_0G, "X_CG_hat": X_0C.actInv(X_0G)}
+
+
+@transition_block(
+    reads={"X_current": "pose", "X_desired": "pose"},
+    writes={"error": "pose"},
+    latex=r"{}^{E}T_{d,c} = \min_{k \in \{0..3\}} {}^{E}_{G}T_c\,R_z(k\tfrac{\pi}{2})\left({}^{E}_{G}T_d\right)^{-1}",
+)
+def pose_error_mod90(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE3]:
+    """The seed's error, for a cube: of its four grasps (yaw modulo 90°), the nearest."""
+    best, best_angle = None, math.inf
+    for k in range(4):
+        turn = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, k * math.pi / 2), np.zeros(3))
+        error = X_current * turn * X_desired.inverse()
+        angle = float(np.linalg.norm(pin.log3(error.rotation)))
+        if angle < best_angle:
+            best, best_angle = error, angle
+    assert best is not None
+    return {"error": best}
+
+
+@transition_block(
+    reads={"error": "pose", "X_0E": "pose"},
+    writes={"target": "pose", "aligned": "bool"},
+    params=("hover_m", "slope", "yaw_slope_m_per_rad"),
+    latex=r"{}^{E}T_{a} = \mathrm{approach}\left({}^{E}T_{d,c}\right)",
+)
+def approach_from_above(
+    error: pin.SE3, X_0E: pin.SE3, hover_m: float = 0.10, slope: float = 2.0, yaw_slope_m_per_rad: float = 0.2,
+) -> dict[str, object]:
+    """The grasp pose, raised while the gripper is not yet over the cube.
+
+    The gripper may be at most `slope` × (horizontal distance) + `yaw_slope` × (yaw error)
+    below `hover_m` above the grasp height; so it first aligns above the cube, then comes
+    down. `aligned` tells that the target is the grasp pose itself.
+    """
+    X_0D = X_0E * error  # the desired gripper pose in frame 0
+    d_xy = float(np.linalg.norm((X_0D.translation - X_0E.translation)[:2]))
+    yaw_err = abs(float(pin.log3(error.rotation)[2])) if error.rotation is not None else 0.0
+    raise_m = min(hover_m, slope * d_xy + yaw_slope_m_per_rad * yaw_err)
+    if raise_m <= 1e-4:
+        return {"target": error, "aligned": True}
+    X_0A = pin.SE3(X_0D.rotation, X_0D.translation + raise_m * _Z)
+    return {"target": X_0E.actInv(X_0A), "aligned": False}
+
+
+@transition_block(
+    reads={"error": "pose", "X_0E": "pose"},
+    writes={"target": "pose", "direct": "bool"},
+    params=("safe_z", "near_m"),
+    latex=r"{}^{E}T_{a} = \mathrm{lift}\left({}^{E}T_{d,c}\right)",
+)
+def lift_first(error: pin.SE3, X_0E: pin.SE3, safe_z: float = 0.30, near_m: float = 0.05) -> dict[str, object]:
+    """Go up to `safe_z` before travelling sideways (carrying a cube off the belt).
+
+    While more than `near_m` from the target horizontally and below `safe_z`, the target
+    is straight above the current position (`direct` false: a via point).
+    """
+    X_0D = X_0E * error
+    d_xy = float(np.linalg.norm((X_0D.translation - X_0E.translation)[:2]))
+    if d_xy > near_m and X_0E.translation[2] < safe_z - 0.01:
+        up = np.array([X_0E.translation[0], X_0E.translation[1], max(safe_z, X_0D.translation[2])])
+        return {"target": X_0E.actInv(pin.SE3(X_0E.rotation, up)), "direct": False}
+    return {"target": error, "direct": True}
+
+
+@transition_block(
+    reads={"error": "pose", "v": "vector[3]", "X_0E": "pose", "aligned": "bool"},
+    writes={"motion": "pose", "arrived": "bool"},
+    params=("period_s", "max_step_m", "max_step_rad", "tolerance_m", "tolerance_rad", "gain"),
+    latex=r"{}^{E}T_{d',c} = R\left({}^{E}T_{a}\right)\,\exp\left(\hat v\,\Delta t\right)",
+)
+def tracking_regulator(
+    error: pin.SE3, v: np.ndarray, X_0E: pin.SE3, aligned: bool, period_s: float = 0.01, max_step_m: float = 0.01,
+    max_step_rad: float = 0.03, tolerance_m: float = 0.002, tolerance_rad: float = 0.035, gain: float = 0.6,
+) -> dict[str, object]:
+    """The regulator R for a moving target: feedback on the error plus the belt's motion.
+
+    The feedback takes `gain` of the error per step, limited with the feed-forward to
+    `max_step_m` (1 cm in 10 ms: the tip's 1 m/s) and `max_step_rad`. With a moving target
+    the motion is never zero, so `arrived` (the error within tolerance at the grasp pose
+    itself) stands for the seed's "the motion is zero".
+    """
+    p = error.translation * gain
+    rot = pin.log3(error.rotation) * gain
+    ff = X_0E.rotation.T @ (np.asarray(v, dtype=float) * period_s)
+    step = p + ff
+    dist, angle = float(np.linalg.norm(step)), float(np.linalg.norm(rot))
+    if dist > max_step_m:
+        step *= max_step_m / dist
+    if angle > max_step_rad:
+        rot *= max_step_rad / angle
+    arrived = bool(aligned and np.linalg.norm(error.translation) <= tolerance_m
+                   and np.linalg.norm(pin.log3(error.rotation)) <= tolerance_rad)
+    return {"motion": pin.SE3(pin.exp3(rot), step), "arrived": arrived}
