@@ -108,17 +108,20 @@ class Arm:
         self._pending[:] = 0.0
         step = np.clip(self.q_cmd - self.q_ref, -self.max_speed * self.dt, self.max_speed * self.dt)
         self.q_ref = self.q_ref + step
-        p.setJointMotorControlArray(
-            self.body,
-            self.joints,
-            p.POSITION_CONTROL,
-            targetPositions=self.q_ref.tolist(),
-            targetVelocities=(step / self.dt).tolist(),
-            forces=self.effort.tolist(),
-            positionGains=[self.cfg.position_gain] * 6,
-            velocityGains=[self.cfg.velocity_gain] * 6,
-            physicsClientId=self.client,
-        )
+        velocity = step / self.dt
+        for i, joint in enumerate(self.joints):
+            p.setJointMotorControl2(
+                self.body,
+                joint,
+                p.POSITION_CONTROL,
+                targetPosition=float(self.q_ref[i]),
+                targetVelocity=float(velocity[i]),
+                force=float(self.effort[i]),
+                positionGain=self.cfg.position_gain,
+                velocityGain=self.cfg.velocity_gain,
+                maxVelocity=float(self.max_speed[i]),
+                physicsClientId=self.client,
+            )
         w_step = 2 * self.cfg.finger_speed_mps * self.dt
         self.w_ref += min(max(self.w_cmd - self.w_ref, -w_step), w_step)
         p.setJointMotorControlArray(

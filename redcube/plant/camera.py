@@ -4,10 +4,13 @@ Frames are rendered with PyBullet's CPU TinyRenderer without shadows or segmenta
 masks: only primitive shapes are in view and there is no floor plane, so a 640×480 frame
 costs tens of milliseconds (figures in docs/plant.md). The agent gets pixels only.
 
-The camera frame follows OpenCV: x right, y down, z forward. The intrinsic matrix is the
-one the renderer's projection implies: f = (H/2) / tan(fov_v/2) for both axes (square
-pixels) and the principal point at the image centre, in the convention where pixel (u, v)
-has its centre at integer coordinates: c = ((W - 1)/2, (H - 1)/2).
+The camera frame follows OpenCV: x right, y down, z forward, pixel (u, v) centred at
+integer coordinates. The intrinsic matrix is the one the renderer actually produces:
+f = (H/2) / tan(fov_v/2) for both axes (square pixels); the principal point is
+(W/2, H/2 - 1), not the image centre ((W-1)/2, (H-1)/2): TinyRenderer samples each pixel
+at an integer window coordinate (not at the pixel's centre) and flips the rows, which
+shifts the image by half a pixel in each axis. Measured with small markers at known
+points (tests/plant/test_camera.py): with this K the error is below 0.1 px.
 """
 
 from __future__ import annotations
@@ -55,8 +58,8 @@ class Camera:
         f = (self.cfg.height / 2) / math.tan(math.radians(self.cfg.fov_deg) / 2)
         return np.array(
             [
-                [f, 0.0, (self.cfg.width - 1) / 2],
-                [0.0, f, (self.cfg.height - 1) / 2],
+                [f, 0.0, self.cfg.width / 2],
+                [0.0, f, self.cfg.height / 2 - 1],
                 [0.0, 0.0, 1.0],
             ]
         )

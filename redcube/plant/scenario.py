@@ -9,9 +9,16 @@ exactly `specs/scenarios/default.yaml`.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from redcube.errors import Diagnostic, SpecError
 from redcube.spec.source import LocatedDoc, did_you_mean, load_yaml, validate_model
@@ -22,16 +29,22 @@ SIZE_LIMITS_M = (0.01, 0.06)
 """Cube edge lengths a scenario may ask for (the gripper opens to 0.085 m)."""
 MIN_SPACING_M = 0.08
 """Consecutive cubes closer than this would overlap at spawn (largest cube 0.06 m)."""
+_RANGE_LIMITS = {
+    "spacing_m": (MIN_SPACING_M, 10.0),
+    "size_m": SIZE_LIMITS_M,
+    "yaw_deg": (-180.0, 180.0),
+    "lateral_m": (-0.1, 0.1),
+}
 
 
-def _ordered(value: tuple[float, float]) -> tuple[float, float]:
-    if value[0] > value[1]:
-        raise ValueError(f"range [{value[0]}, {value[1]}]: min is greater than max")
-    return value
-
-
-Range = Annotated[tuple[float, float], AfterValidator(_ordered)]
+Range = tuple[float, float]
 """A closed interval written as `[min, max]`."""
+
+
+def _ordered(name: str, value: Range) -> Range:
+    if value[0] > value[1]:
+        raise ValueError(f"{name}: min {value[0]} is greater than max {value[1]}")
+    return value
 
 
 def _within(name: str, values: tuple[float, ...] | list[float], lo: float, hi: float) -> None:
@@ -131,24 +144,36 @@ class CubesSpec(_Strict):
     density_kgm3: float = Field(default=700.0, gt=50.0, le=3000.0)
     friction: float = Field(default=0.6, gt=0.0, le=2.0)
 
-    @model_validator(mode="after")
-    def _check(self) -> CubesSpec:
-        lo, hi = SIZE_LIMITS_M
-        if self.sizes_m is not None:
-            if "size_m" in self.model_fields_set:
-                raise ValueError("cubes: give either 'size_m' (a range) or 'sizes_m' (a list)")
-            if not self.sizes_m:
+    @field_validator("spacing_m", "size_m", "yaw_deg", "lateral_m")
+    @classmethod
+    def _range(cls, value: Range, info: ValidationInfo) -> Range:
+        name = str(info.field_name)
+        lo, hi = _RANGE_LIMITS[name]
+        _within(name, value, lo, hi)
+        return _ordered(name, value)
+
+    @field_validator("sizes_m")
+    @classmethod
+    def _sizes(cls, value: list[float] | None) -> list[float] | None:
+        if value is not None:
+            if not value:
                 raise ValueError("sizes_m: the list is empty")
-            _within("sizes_m", self.sizes_m, lo, hi)
-        else:
-            _within("size_m", self.size_m, lo, hi)
-        _within("spacing_m", self.spacing_m, MIN_SPACING_M, 10.0)
-        _within("yaw_deg", self.yaw_deg, -180.0, 180.0)
-        _within("lateral_m", self.lateral_m, -0.1, 0.1)
-        names = [c.name for c in self.colors]
+            _within("sizes_m", value, *SIZE_LIMITS_M)
+        return value
+
+    @field_validator("colors")
+    @classmethod
+    def _colors(cls, value: list[CubeColor]) -> list[CubeColor]:
+        names = [c.name for c in value]
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
             raise ValueError(f"colors: duplicate name {', '.join(dup)}")
+        return value
+
+    @model_validator(mode="after")
+    def _one_size_rule(self) -> CubesSpec:
+        if self.sizes_m is not None and "size_m" in self.model_fields_set:
+            raise ValueError("cubes: give either 'size_m' (a range) or 'sizes_m' (a list)")
         return self
 
     def max_size(self) -> float:

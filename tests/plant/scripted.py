@@ -91,13 +91,8 @@ def pick_and_place(cell: ConveyorCell, cube_id: int, log: Callable[[str], None] 
     while cell.cube_pose(cube_id)[0][0] < -0.40:
         servo.hold(1)
     belt_v = cell.belt.direction * cell.belt_speed
-    yaw = _grip_yaw(cell.cube_pose(cube_id)[1])
-    rot = yaw_rotation(yaw)
-    for height, tol in ((0.10, 0.003), (0.0, 0.0005)):
-        for _ in range(3000):
-            pos = cell.cube_pose(cube_id)[0] + np.array([0.0, 0.0, height])
-            if servo.step_toward(pos, rot, belt_v) < tol:
-                break
+    rot = yaw_rotation(_grip_yaw(cell.cube_pose(cube_id)[1]))
+    approach(servo, cube_id, np.zeros(3), rot)
     servo.opening = size - 0.01
     for _ in range(400):
         servo.step_toward(cell.cube_pose(cube_id)[0], rot, belt_v)
@@ -118,6 +113,17 @@ def pick_and_place(cell: ConveyorCell, cube_id: int, log: Callable[[str], None] 
     while cell.cubes[cube_id].outcome != "binned" and cell.tick < start + 5000:
         servo.hold(1)
     return figures
+
+
+def approach(servo: Servo, cube_id: int, offset: np.ndarray, rot: np.ndarray) -> None:
+    """Come down on a moving cube: first 10 cm above it, then to its centre (+ offset)."""
+    cell = servo.cell
+    belt_v = cell.belt.direction * cell.belt_speed
+    for height, tol in ((0.10, 0.003), (0.0, 0.0003)):
+        for _ in range(3000):
+            pos = cell.cube_pose(cube_id)[0] + offset + np.array([0.0, 0.0, height])
+            if servo.step_toward(pos, rot, belt_v) < tol:
+                break
 
 
 def _go(servo: Servo, target: np.ndarray, rot: np.ndarray) -> float:

@@ -1,0 +1,42 @@
+"""Shared fixtures and scenario builders for the plant tests."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from redcube.plant import CellConfig, ConveyorCell, Scenario
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+RED = {"name": "red", "rgb": [0.85, 0.10, 0.10], "target": True}
+
+
+def one_cube_scenario(size: float, speed: float = 0.05, **cubes: Any) -> Scenario:
+    """A scenario that spawns exactly one red cube of the given size at t = 0."""
+    spec = {"sizes_m": [size], "colors": [RED], **cubes}
+    return Scenario.model_validate(
+        {
+            "duration_s": 0.5,
+            "belt": {"speed_mps": {"profile": "constant", "value": speed}},
+            "cubes": spec,
+        }
+    )
+
+
+@pytest.fixture
+def make_cell():
+    """Build cells that are closed at the end of the test."""
+    cells: list[ConveyorCell] = []
+
+    def build(scenario: Scenario | None = None, config: CellConfig | None = None, **kw: Any):
+        cell = ConveyorCell(config or CellConfig(), scenario or Scenario(), **kw)
+        cells.append(cell)
+        return cell
+
+    yield build
+    for cell in cells:
+        cell.close()

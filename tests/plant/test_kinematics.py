@@ -1,0 +1,64 @@
+"""PyBullet and Pinocchio agree on the arm's kinematics; the home pose is as documented."""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from redcube.plant import CellConfig
+from redcube.plant.arm import joint_map, link_index
+from redcube.plant.kinematics import ArmModel
+
+
+def _pybullet_frame(cell, q: np.ndarray, opening: float) -> tuple[np.ndarray, np.ndarray]:
+    names = joint_map(cell.client, cell.arm.body)
+    for name, value in zip(cell.config.joint_names, q, strict=True):
+        p.resetJointState(cell.arm.body, names[name], float(value), physicsClientId=cell.client)
+    for name in cell.config.arm.finger_joint_names:
+        p.resetJointState(cell.arm.body, names[name], opening / 2, physicsClientId=cell.client)
+    return cell.tcp_pose()
+
+
+def test_forward_kinematics_agree_at_random_configurations(make_cell) -> None:
+    rng = np.random.default_rng(7)
+    base = {"xyz": [0.1, -0.2, 0.05], "rpy": [0, 0, 0.4]}
+    config = CellConfig.model_validate({"arm": {"base": base}})
+    cell = make_cell(config=config)
+    model = ArmModel.from_config(config)
+    worst_pos = worst_rot = 0.0
+    for _ in range(200):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        opening = rng.uniform(0.0, 0.085)
+        pos, rot = _pybullet_frame(cell, q, opening)
+        ref = model.tcp(q)
+        worst_pos = max(worst_pos, float(np.linalg.norm(pos - ref.translation)))
+        worst_rot = max(worst_rot, float(np.abs(rot - ref.rotation).max()))
+    assert worst_pos < 1e-6
+    assert worst_rot < 1e-6
+
+
+def test_every_link_frame_agrees(make_cell) -> None:
+    import pinocchio as pin
+
+    cell = make_cell()
+    model = ArmModel.from_config(cell.config)
+    q = np.array([0.3, -1.1, 1.4, -0.7, 0.9, 2.0])
+    _pybullet_frame(cell, q, 0.05)
+    pin.framesForwardKinematics(model.model, model.data, model.full_q(q, 0.05))
+    for frame in model.model.frames:
+        if frame.type != pin.FrameType.BODY or frame.name == "base_link":
+            continue
+        link = link_index(cell.client, cell.arm.body, frame.name)
+        state = p.getLinkState(cell.arm.body, link, computeForwardKinematics=1,
+                               physicsClientId=cell.client)
+        ref = model.data.oMf[model.model.getFrameId(frame.name)].translation
+        assert np.linalg.norm(np.array(state[4]) - ref) < 1e-6, frame.name
+
+
+def test_home_pose_points_down_just_downstream_of_the_view(make_cell) -> None:
+    cell = make_cell()
+    pos, rot = cell.tcp_pose()
+    assert np.allclose(pos, [-0.05, 0.40, 0.30], atol=2e-4)
+    assert rot[:, 2] @ np.array([0.0, 0.0, -1.0]) > 0.99999
+    cam_pos, _ = cell.camera_pose()
+    assert pos[0] > cam_pos[0] + 0.15
