@@ -6,6 +6,7 @@ import typer
 
 from redcube import __version__
 from redcube.cli import diagram as diagram_cmd
+from redcube.cli import docs_cmd as docs_command
 from redcube.cli import run as run_cmd
 from redcube.cli import trace_cmd
 from redcube.cli import validate as validate_cmd
@@ -39,3 +40,4 @@ app.command("schema")(validate_cmd.schema)
 app.command("run")(run_cmd.run)
 app.add_typer(trace_cmd.app, name="trace")
 app.command("diagram")(diagram_cmd.diagram)
+app.command("docs")(docs_command.docs)

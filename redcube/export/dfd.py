@@ -96,12 +96,20 @@ class _DfdBuilder:
             node = g.node(f"dst:{index}.{name}", name, kind, cluster=cluster,
                           extension=bool(field and field.extension))
             if isinstance(source, ir.Constant):
-                const = g.node(f"const:{index}.{name}", source.text, "value", cluster=parent)
+                const = g.node(f"const:{index}.{name}", constant_label(source), "value",
+                               cluster=parent)
                 g.edge(const, node)
                 continue
             src = self.source(source)
             label = source.name if source.kind == "local" else ""
             g.edge(src, node, label if label != name else "")
+
+
+def constant_label(c: ir.Constant) -> str:
+    """A literal as the spec language writes it (YAML's True is the language's true)."""
+    if isinstance(c.value, bool):
+        return "true" if c.value else "false"
+    return c.text
 
 
 def port_label(port: str, ref: Ref) -> str:

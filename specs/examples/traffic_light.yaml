@@ -96,11 +96,13 @@ agents:
                   - call: redcube.agents.examples.traffic_light:start_cycle
                     label: first phase
                     in: {request: x_b.request}
-                set: {phase: phase, elapsed: {value: 0}}
+                    out: {phase: first_phase}
+                set: {phase: first_phase, elapsed: {value: 0}}
               - target: y_l
                 blocks:
                   - call: redcube.agents.examples.traffic_light:lamp_pattern
                     label: lamps of the phase
+                    in: {phase: first_phase}
                 set: {red: red, amber: amber, green: green}
           Cycle:
             meaning: amber, red, red and amber, each for its duration, then green
