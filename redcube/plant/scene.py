@@ -1,13 +1,17 @@
 """The physics client and the static parts of the cell: floor and container.
 
-Solver settings (measured on the project's 2-core machine; see docs/plant.md):
-- fixed step 1 ms: at 1/240 s small cubes rock on a moving belt; at 1 ms they do not,
-  and it is the effector's own period, so one command is one physics step;
-- 50 solver iterations (PyBullet's default): the figures for fewer iterations are in
-  docs/plant.md and PHYSICS_NOTES below; the grasp and the arm's tracking were checked at
-  this setting, and the step stays well under a millisecond;
-- deterministic overlapping pairs, so contact order (hence results) does not depend on
-  the order bodies were created and removed in.
+Solver settings, with the measurements behind them (2-core machine, CPU time; the
+scripted pick of tests/plant/test_grasp.py, 1 m/s transport, 20 N fingers):
+- fixed step 1 ms: the effector's own period, so one command is one physics step; at
+  this step a cube on the belt keeps its speed within 0.03 mm/s and its height within
+  0.4 mm through speed changes (tests/plant/test_belt.py);
+- 50 solver iterations (PyBullet's default). Step cost hardly depends on it (0.224 ms at
+  5 iterations, 0.236 ms at 50 and at 100), but grip does: at 5 a 0.03 m cube was lost in
+  transport; at 10 it slipped 5.9 mm in the hand and the fingers sank 0.5 mm into it; at
+  20 a 0.06 m cube slipped 2.8 mm; at 50 the slip was 0.24 mm (0.03 m) and 0.79 mm
+  (0.06 m) with under 0.07 mm of sinking, no better at 100;
+- no sub-steps, and deterministic overlapping pairs so that contact order (hence the
+  result) does not depend on the order bodies were created and removed in.
 """
 
 from __future__ import annotations
