@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -40,6 +41,10 @@ class Diagnostic:
         return text
 
 
+LINE_BREAK = re.compile("\r\n|[\n\r\x85\u2028\u2029]")
+"""YAML's line breaks: the loader's line numbers count these, so the excerpt must too."""
+
+
 def source_excerpt(loc: Location) -> str:
     """The source line at `loc` with a caret under the column ('' when unreadable)."""
     if loc.line <= 0:
@@ -48,17 +53,19 @@ def source_excerpt(loc: Location) -> str:
         path = Path(loc.file)
         if not path.is_file() or path.stat().st_size > 8 * 1024 * 1024:
             return ""
-        with path.open("r", encoding="utf-8", errors="replace") as fh:
-            for number, text in enumerate(fh, start=1):
-                if number == loc.line:
-                    line = text.rstrip("\n").replace("\t", " ")
-                    if len(line) > 200:
-                        return ""
-                    caret = " " * (max(loc.col, 1) - 1) + "^"
-                    return f"  {line}\n  {caret}"
+        text = path.read_bytes().decode("utf-8-sig", errors="replace")
     except OSError:
         return ""
-    return ""
+    lines = LINE_BREAK.split(text)
+    if loc.line > len(lines):
+        return ""
+    line = lines[loc.line - 1].replace("\t", " ")
+    if len(line) > 200:
+        return ""
+    # Never echo control characters (a binary file's escapes) to a terminal.
+    line = "".join(c if c.isprintable() else "\ufffd" for c in line)
+    caret = " " * (max(loc.col, 1) - 1) + "^"
+    return f"  {line}\n  {caret}"
 
 
 class RedcubeError(Exception):

@@ -9,6 +9,8 @@ quickly and in bounded memory.
 from __future__ import annotations
 
 import difflib
+import types
+import typing
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,12 +19,16 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from redcube.errors import Diagnostic, Location, SpecError
+from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError
 
 MAX_FILE_BYTES = 2 * 1024 * 1024
 """Files larger than this are refused before parsing (a spec is a few hundred lines)."""
-MAX_NODES = 200_000
-"""Nodes visited while expanding aliases; more is refused as an alias bomb."""
+MAX_NODES = 50_000
+"""Nodes in the document, aliases expanded; more is refused (an alias bomb, or a file that would
+take PyYAML's pure-Python parser many seconds). The reference spec has about 900."""
+MAX_DEPTH = 100
+"""Collections nested deeper than this are refused: PyYAML's scanner is quadratic in flow
+nesting and its composer recursive, so `[[[[…` would otherwise hang or exhaust the stack."""
 
 Path_ = tuple[str | int, ...]
 
@@ -36,6 +42,7 @@ _STANDARD_SCALARS = {
 _MAP = "tag:yaml.org,2002:map"
 _SEQ = "tag:yaml.org,2002:seq"
 _TIMESTAMP = "tag:yaml.org,2002:timestamp"
+_BOOL = "tag:yaml.org,2002:bool"
 
 
 @dataclass
@@ -109,6 +116,10 @@ class _Builder:
             return [self.build(item, path + (i,)) for i, item in enumerate(node.value)]
         if node.tag == _TIMESTAMP:
             return str(node.value)
+        if node.tag == _BOOL and node.value.lower() not in ("true", "false"):
+            # YAML 1.1 reads yes/no/on/off/y/n as booleans; a spec follows YAML 1.2 here,
+            # so an enum value like `on` or `OFF` stays the string it looks like.
+            return str(node.value)
         if node.tag not in _STANDARD_SCALARS:
             self._bad_tag(node)
             return None
@@ -137,7 +148,8 @@ class _Builder:
                     Diagnostic(_loc(self.file, key_node.start_mark), "a key must be a plain scalar")
                 )
                 continue
-            key = str(self.constructor.construct_object(key_node))
+            # A key is a name: its text as written, so `on:` or `no:` is not read as a bool.
+            key = str(key_node.value)
             kpath = path + (key,)
             kloc = _loc(self.file, key_node.start_mark)
             if key in out:
@@ -169,27 +181,111 @@ class _TooBig(Exception):
     pass
 
 
+class _TooDeep(Exception):
+    def __init__(self, mark: Any) -> None:
+        super().__init__("too deep")
+        self.mark = mark
+
+
+class _LimitedLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing deep nesting and too many nodes while it reads."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._nodes = 0
+        self._depth = 0
+
+    def fetch_flow_collection_start(self, TokenClass: Any) -> None:  # noqa: N803 (PyYAML's name)
+        if self.flow_level >= MAX_DEPTH:
+            raise _TooDeep(self.get_mark())
+        super().fetch_flow_collection_start(TokenClass)
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        self._nodes += 1
+        if self._nodes > MAX_NODES:
+            raise _TooBig
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise _TooDeep(self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+def _refuse_expansion(root: yaml.Node, file: str) -> None:
+    """Refuse an alias that contains itself, or a document whose aliases expand it beyond
+    MAX_NODES, before building anything: shared nodes are sized once, so this is quick."""
+    sizes: dict[int, int] = {}
+    active: set[int] = set()
+
+    def size(node: yaml.Node) -> int:
+        key = id(node)
+        if key in sizes:
+            return sizes[key]
+        if key in active:
+            raise SpecError([Diagnostic(
+                _loc(file, node.start_mark), "recursive alias: this node contains an alias to itself",
+                hint="an alias may repeat a value, not nest it inside itself")])
+        active.add(key)
+        total = 1
+        if isinstance(node, yaml.MappingNode):
+            total += sum(size(k) + size(v) for k, v in node.value)
+        elif isinstance(node, yaml.SequenceNode):
+            total += sum(size(item) for item in node.value)
+        active.discard(key)
+        sizes[key] = total
+        return total
+
+    try:
+        total = size(root)
+    except RecursionError:
+        raise SpecError([Diagnostic(Location(file, 1, 1), "YAML nesting too deep")]) from None
+    if total > MAX_NODES:
+        raise SpecError([Diagnostic(
+            Location(file, 1, 1),
+            f"document expands to {total} nodes, more than the limit of {MAX_NODES} (alias bomb?)",
+            hint="aliases may be used, but not to multiply the document")])
+
+
 def parse_yaml(text: str, file: str = "<string>") -> LocatedDoc:
     """Parse one YAML document from text; raise SpecError with every problem found."""
     if "\x00" in text:
         raise SpecError([Diagnostic(Location(file, 1, 1), "file contains NUL bytes: not YAML")])
     try:
-        nodes = list(yaml.compose_all(text, Loader=yaml.SafeLoader))
+        nodes = list(yaml.compose_all(text, Loader=_LimitedLoader))
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or exc.context or "invalid YAML"
         hint = None
         if "\\t" in problem or "'\\t'" in str(exc) or "tab" in problem:
             hint = "YAML indentation must use spaces, not tabs"
+        elif (
+            exc.context
+            and exc.context_mark is not None
+            and exc.problem_mark is not None
+            and (exc.context_mark.line, exc.context_mark.column)
+            != (exc.problem_mark.line, exc.problem_mark.column)
+        ):
+            start = exc.context_mark
+            hint = f"{exc.context}, which starts at line {start.line + 1}, column {start.column + 1}"
         raise SpecError([Diagnostic(_loc(file, mark), f"YAML syntax: {problem}", hint=hint)]) from None
     except yaml.YAMLError as exc:
         raise SpecError([Diagnostic(Location(file, 1, 1), f"YAML syntax: {exc}")]) from None
     except RecursionError:
         raise SpecError([Diagnostic(Location(file, 1, 1), "YAML nesting too deep")]) from None
+    except _TooDeep as exc:
+        raise SpecError([Diagnostic(_loc(file, exc.mark), f"YAML nested more than {MAX_DEPTH} levels deep",
+                                    hint="a spec is a few levels deep; look for unbalanced brackets")]) from None
+    except _TooBig:
+        raise SpecError([Diagnostic(Location(file, 1, 1), f"document has more than {MAX_NODES} nodes",
+                                    hint="a spec is a few thousand nodes at most")]) from None
     if len(nodes) > 1:
         raise SpecError(
             [Diagnostic(_loc(file, nodes[1].start_mark), "more than one YAML document in the file")]
         )
+    if nodes and nodes[0] is not None:
+        _refuse_expansion(nodes[0], file)
     builder = _Builder(file)
     builder.doc.text = text
     if nodes and nodes[0] is not None:
@@ -237,8 +333,8 @@ def load_yaml(path: str | Path, *, what: str = "spec") -> LocatedDoc:
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        lines = LINE_BREAK.split(raw[: exc.start].decode("utf-8-sig"))
+        line, col = len(lines), len(lines[-1]) + 1
         raise SpecError(
             [Diagnostic(Location(name, line, col), "file is not UTF-8 text (binary?)")]
         ) from None
@@ -286,8 +382,11 @@ def pydantic_diagnostics(
             location = doc.locate(path, key=True)
         elif kind == "missing":
             key = str(err["loc"][-1])
-            message = f"missing required key '{key}'"
-            location = doc.locate(path[:-1] if path and path[-1] == key else path)
+            owner = path[:-1] if path and path[-1] == key else path
+            named = [p for p in owner if isinstance(p, str)]
+            message = f"missing required key '{key}'" + (f" in '{named[-1]}'" if named else "")
+            # Point at the key of the mapping that lacks it: `c:` rather than its first child.
+            location = doc.locate(owner, key=True)
         else:
             message = err["msg"]
             if message.startswith("Value error, "):
@@ -313,6 +412,7 @@ def _data_path(
         node = _child(node, b)
     current: Any = model
     fields: list[str] = _fields_of(current)
+    owner_fields = fields  # the keys allowed in the mapping that holds the last step
     for item in loc:
         child = _child(node, item)
         if child is _MISSING and not isinstance(item, (int, str)):
@@ -322,12 +422,14 @@ def _data_path(
             if isinstance(item, str) and item not in fields and path and item != loc[-1]:
                 continue
             path.append(item)
+            owner_fields = fields
             break
         path.append(item)
         node = child
+        owner_fields = fields
         current = _field_model(current, item)
         fields = _fields_of(current)
-    return tuple(path), fields
+    return tuple(path), owner_fields
 
 
 _MISSING = object()
@@ -348,21 +450,31 @@ def _fields_of(model: Any) -> list[str]:
 
 
 def _field_model(model: Any, item: Any) -> Any:
-    import typing
-
+    """The model (or container shape) one step below `model`, for did-you-mean lists."""
     if not (isinstance(model, type) and issubclass(model, BaseModel)):
-        if isinstance(model, tuple):  # dict value type
-            return model[1]
+        if isinstance(model, tuple):  # ("dict" | "list", item annotation)
+            return _shape(model[1])
         return None
-    info = None
     for name, f in model.model_fields.items():
         if item in (name, f.alias):
-            info = f
-    if info is None:
-        return None
-    ann = info.annotation
+            return _shape(f.annotation)
+    return None
+
+
+def _shape(ann: Any) -> Any:
+    """An annotation reduced to a model, ("dict", value) or ("list", item), or itself."""
     origin = typing.get_origin(ann)
     args = typing.get_args(ann)
+    if origin is typing.Annotated:
+        return _shape(args[0])
+    if origin in (typing.Union, types.UnionType):
+        members = [a for a in args if a is not type(None)]
+        models = [m for m in members if isinstance(m, type) and issubclass(m, BaseModel)]
+        if len(members) == 1:
+            return _shape(members[0])
+        if len(models) == 1:
+            return models[0]
+        return ann
     if origin is dict and len(args) == 2:
         return ("dict", args[1])
     if origin is list and args:
