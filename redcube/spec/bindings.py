@@ -65,9 +65,16 @@ def _import(module_name: str, spec_dir: Path | None, call: str) -> ModuleType:
     if top == "redcube":
         try:
             return importlib.import_module(module_name)
-        except ModuleNotFoundError:
+        except ModuleNotFoundError as exc:
+            parts = module_name.split(".")
+            if exc.name in {".".join(parts[:i]) for i in range(1, len(parts) + 1)}:
+                raise BindingError(
+                    f"binding '{call}' does not resolve: no module '{module_name}'"
+                ) from None
+            raise BindingError(f"importing block module '{module_name}' failed: {exc}") from None
+        except Exception as exc:  # a module being written may not import yet; say so, located
             raise BindingError(
-                f"binding '{call}' does not resolve: no module '{module_name}'"
+                f"importing block module '{module_name}' failed: {type(exc).__name__}: {exc}"
             ) from None
     if spec_dir is not None:
         path = spec_dir.joinpath(*module_name.split(".")).with_suffix(".py")
