@@ -75,7 +75,7 @@ def _problems(diagnostics: list[Diagnostic], source: str) -> list[Block]:
     errors = [d for d in diagnostics if d.severity == "error"]
     if not errors:
         return []
-    items = tuple((code(f"{source}:{d.location.line}:{d.location.col}"), text(f" {d.message}"))
+    items = tuple((code(f"{source}:{d.location.line}:{d.location.col}"), text(f": {d.message}"))
                   for d in errors)
     n = len(errors)
     return [
@@ -153,6 +153,7 @@ def _memory_and_buffers(sub: ir.Subsystem, number: str) -> list[Block]:
         line += [text(f" {way} "), code(peer)]
         if buf.meaning:
             line.append(text(f": {buf.meaning}"))
+        line.append(text("."))
         line += extension_note(buf.extension)
         out += [Paragraph(tuple(line)), buffer_table(buf)]
     return out
@@ -177,6 +178,7 @@ def _fsm(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ..
         line: list = [strong(b.name)]
         if b.meaning:
             line.append(text(f": {b.meaning}"))
+        line.append(text("."))
         line += extension_note(b.extension)
         out.append(Paragraph(tuple(line)))
         out.append(Formula(fx.conditions_formula(sub, b, table)))
@@ -213,7 +215,7 @@ def _transition(sub: ir.Subsystem, b: ir.Behaviour, tr: ir.Transition, table: di
     line: list = [text("Transition function "), name, text(" "), *where]
     if tr.when is not None:
         line += [text(", which writes only when "), math(fx.condition(tr.when, table))]
-    line.append(text(":"))
+    line.append(text("."))
     line += extension_note(tr.extension)
     out: list[Block] = [Paragraph(tuple(line)), Formula(fx.signature_formula(sub, b, tr, table))]
     for block in tr.blocks:
@@ -234,7 +236,7 @@ def _block_item(block: ir.BlockUse) -> Inline:
     if block.params:
         params = ", ".join(f"{k} = {v!r}" for k, v in block.params.items())
         line += [text("; parameters "), code(params)]
-    line.append(text(":"))
+    line.append(text("."))
     line += extension_note(block.extension)
     return tuple(line)
 

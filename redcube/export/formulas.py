@@ -113,15 +113,37 @@ def transition_inputs(b: ir.Behaviour, tr: ir.Transition) -> list[Ref]:
     return list(seen.values())
 
 
+PER_LINE = 6
+
+
+def _rows(items: list[str]) -> list[str]:
+    return [",\\ ".join(items[i:i + PER_LINE]) for i in range(0, len(items), PER_LINE)] or [""]
+
+
 def signature_formula(sub: ir.Subsystem, b: ir.Behaviour, tr: ir.Transition,
                       table: dict[str, str]) -> str:
-    """'[outputs] = f(inputs)', the seed's first line of every transition function."""
+    """'[outputs] = f(inputs)', the seed's first line of every transition function; long
+    lists are broken into aligned rows, since display math does not break by itself."""
     fields = sub.memory if tr.target == "memory" else sub.outputs[tr.target].fields
     prefix = "" if tr.target == "memory" else f"{tr.target}."
     outs = [table.get(prefix + name, fields[name].symbol or tex_name(name)) for name in tr.assigns]
-    lhs = outs[0] if len(outs) == 1 else "\\left[" + ",\\ ".join(outs) + "\\right]"
-    args = ",\\ ".join(ref_symbol(r, table) for r in transition_inputs(b, tr))
-    return f"{lhs} = {function_name(sub, b, tr)}\\left({args}\\right)"
+    args = [ref_symbol(r, table) for r in transition_inputs(b, tr)]
+    name = function_name(sub, b, tr)
+    if len(outs) <= PER_LINE and len(args) <= PER_LINE:
+        lhs = outs[0] if len(outs) == 1 else "\\left[" + ",\\ ".join(outs) + "\\right]"
+        return f"{lhs} = {name}\\left({_rows(args)[0]}\\right)"
+    rows = _bracketed(_rows(outs), "\\bigl[", "\\bigr]") if len(outs) > 1 else [f"&{outs[0]}"]
+    arg_rows = _bracketed(_rows(args), "\\bigl(", "\\bigr)")
+    arg_rows[0] = f"= {name}" + arg_rows[0]
+    return "\\begin{aligned}" + " \\\\ ".join(rows + arg_rows) + "\\end{aligned}"
+
+
+def _bracketed(rows: list[str], opening: str, closing: str) -> list[str]:
+    """Rows of a list inside brackets, aligned after the opening one."""
+    out = [f"{opening}&{rows[0]}"] + [f"&{r}" for r in rows[1:]]
+    out[:-1] = [r + "," for r in out[:-1]]
+    out[-1] += closing
+    return out
 
 
 def block_formula(block: ir.BlockUse, table: dict[str, str]) -> str:

@@ -23,8 +23,11 @@ FIELD_WIDTHS = ("l", "l", "p{4.6cm}", "p{2.8cm}", "l", "p{3.2cm}")
 
 
 def extension_note(reason: str | None) -> Inline:
-    """The visible mark of something the seed does not have, with its reason."""
-    return (text(" "), strong("Extension"), text(f": {reason}")) if reason else ()
+    """The visible mark of something the seed does not have, with its reason, as a sentence
+    that follows a finished one."""
+    if not reason:
+        return ()
+    return (text(" "), strong("Extension:"), text(f" {reason.rstrip('.')}."))
 
 
 def type_text(vtype: Any) -> str:
@@ -63,7 +66,10 @@ def _pose_text(pose: Any) -> str:
 
 
 def _meaning(f: ir.Field) -> Inline:
-    return (text(f.meaning or ""), *extension_note(f.extension))
+    if not f.extension:
+        return (text(f.meaning or ""),)
+    head = (text(f.meaning.rstrip(".") + "."),) if f.meaning else ()
+    return (*head, *extension_note(f.extension))
 
 
 def field_row(f: ir.Field, *, with_init: bool) -> tuple[Inline, ...]:

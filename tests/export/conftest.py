@@ -2,16 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
+from export_paths import AGENT_A1, TRAFFIC_LIGHT
 
 from redcube.spec.load import CheckResult, check_spec
-
-ROOT = Path(__file__).resolve().parents[2]
-SPECS = ROOT / "specs"
-TRAFFIC_LIGHT = SPECS / "examples" / "traffic_light.yaml"
-AGENT_A1 = SPECS / "agent_a1.yaml"
 
 
 @pytest.fixture(scope="session")
