@@ -98,8 +98,8 @@ def render(
 
 
 def side_view(client: int, width: int, height: int, look_at: np.ndarray) -> np.ndarray:
-    """A three-quarter view of the whole cell from the far side of the belt, for videos."""
-    eye = look_at + np.array([0.15, 1.55, 0.85])
+    """A three-quarter view of the whole cell from beyond the belt's downstream end."""
+    eye = look_at + np.array([0.9, 1.4, 0.6])
     view = list(p.computeViewMatrix(eye.tolist(), look_at.tolist(), (0.0, 0.0, 1.0)))
-    proj = list(p.computeProjectionMatrixFOV(50.0, width / height, 0.05, 5.0))
+    proj = list(p.computeProjectionMatrixFOV(40.0, width / height, 0.05, 5.0))
     return render(client, width, height, view, proj)

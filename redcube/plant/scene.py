@@ -4,7 +4,7 @@ Solver settings, with the measurements behind them (2-core machine, CPU time; th
 scripted pick of tests/plant/test_grasp.py, 1 m/s transport, 20 N fingers):
 - fixed step 1 ms: the effector's own period, so one command is one physics step; at
   this step a cube on the belt keeps its speed within 0.03 mm/s and its height within
-  0.4 mm through speed changes (tests/plant/test_belt.py);
+  0.4 µm through speed changes (tests/plant/test_belt.py);
 - 50 solver iterations (PyBullet's default). Step cost hardly depends on it (0.224 ms at
   5 iterations, 0.236 ms at 50 and at 100), but grip does: at 5 a 0.03 m cube was lost in
   transport; at 10 it slipped 5.9 mm in the hand and the fingers sank 0.5 mm into it; at

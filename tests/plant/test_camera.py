@@ -81,3 +81,40 @@ def test_dropout_and_noise_come_from_the_seed(make_cell) -> None:
     kept = [(a, b) for a, b in zip(*runs, strict=True) if a is not None]
     assert all(np.array_equal(a, b) for a, b in kept)
     assert not np.array_equal(kept[0][0], kept[1][0])  # noise differs frame to frame
+
+
+def _footprint(cell, z: float) -> np.ndarray:
+    """World points where the image corners' rays meet the plane at height z."""
+    k_inv = np.linalg.inv(cell.camera_intrinsics())
+    centre, rot = cell.camera_pose()
+    w, h = cell.config.camera.width, cell.config.camera.height
+    out = []
+    for u, v in ((-0.5, -0.5), (w - 0.5, -0.5), (w - 0.5, h - 0.5), (-0.5, h - 0.5)):
+        ray = rot @ (k_inv @ np.array([u, v, 1.0]))
+        out.append(centre + ray * (z - centre[2]) / ray[2])
+    return np.array(out)
+
+
+def test_default_spacing_keeps_one_cube_in_view(make_cell) -> None:
+    cell = make_cell(QUIET)
+    spec = Scenario().cubes
+    belt_top = cell.config.belt.pose.xyz[2]
+    for z in (belt_top, belt_top + spec.max_size()):
+        corners = _footprint(cell, z)
+        extent = np.ptp([cell.belt.along(c) for c in corners])
+        # two cubes are both (partly) visible only if their centres are closer than this
+        assert extent + spec.max_size() < spec.spacing_m[0]
+    corners = _footprint(cell, belt_top)
+    across = [cell.belt.across(c) for c in corners]
+    assert min(across) < -cell.config.belt.width / 2 and max(across) > cell.config.belt.width / 2
+    along = [cell.belt.along(c) for c in corners]
+    assert min(along) > 0.1  # cubes are spawned out of view and ride into it
+
+
+def test_side_view_shows_the_cell_and_leaves_the_camera_alone(make_cell) -> None:
+    cell = make_cell(QUIET)
+    before = cell.read_camera()
+    side = cell.render_side_view(240, 180)
+    assert side.shape == (180, 240, 3) and side.dtype == np.uint8
+    assert np.ptp(side.reshape(-1, 3), axis=0).max() > 100  # not a blank frame
+    assert np.array_equal(before, cell.read_camera())  # the floor is hidden again

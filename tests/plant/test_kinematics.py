@@ -62,3 +62,37 @@ def test_home_pose_points_down_just_downstream_of_the_view(make_cell) -> None:
     assert rot[:, 2] @ np.array([0.0, 0.0, -1.0]) > 0.99999
     cam_pos, _ = cell.camera_pose()
     assert pos[0] > cam_pos[0] + 0.15
+
+
+def _ik(model: ArmModel, q: np.ndarray, target) -> tuple[np.ndarray, float]:
+    import pinocchio as pin
+
+    for _ in range(200):
+        err = pin.log6(model.tcp(q).actInv(target)).vector
+        if np.linalg.norm(err) < 1e-10:
+            break
+        jac = model.tcp_jacobian(q)
+        q = q + np.linalg.solve(jac.T @ jac + 1e-9 * np.eye(6), jac.T @ err)
+    return q, float(np.linalg.norm(model.tcp(q).translation - target.translation))
+
+
+def test_the_seen_belt_is_reachable_with_the_gripper_down(make_cell) -> None:
+    """Every cube position the camera can see, at grasp and hover height, has an IK
+    solution with the TCP pointing down, inside the joint limits, from the home pose."""
+    import pinocchio as pin
+
+    cell = make_cell()
+    model = ArmModel.from_config(cell.config)
+    cam, _ = cell.camera_pose()
+    top = cell.config.belt.pose.xyz[2]
+    half_view = (cam[2] - top) * np.tan(np.radians(cell.config.camera.fov_deg) / 2)
+    down = np.diag([1.0, -1.0, -1.0])
+    belt_y = cell.config.belt.pose.xyz[1]
+    for dx in (-half_view, 0.0, half_view):
+        for lateral in (-0.05, 0.05):
+            for height in (0.015, 0.03, 0.13):
+                point = np.array([cam[0] + dx, belt_y + lateral, top + height])
+                q, error = _ik(model, np.array(cell.config.arm.home_q), pin.SE3(down, point))
+                assert error < 1e-6, point
+                assert np.all(np.abs(q) <= np.array([2 * np.pi, 2 * np.pi, np.pi, 2 * np.pi,
+                                                     2 * np.pi, 2 * np.pi])), (point, q)
