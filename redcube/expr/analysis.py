@@ -1,10 +1,13 @@
 """Deciding facts about predicates by enumerating the finite domains of their atoms.
 
-An atom is `new(buffer)`, a boolean or enum name, or a numeric name compared with literals.
-Numeric names get one representative value for every region their literals cut the number
-line into, so comparisons against constants are decided exactly. A comparison between two
-numeric names cannot be enumerated; it becomes a free boolean (`opaque`), which makes a
-proof sound but possibly incomplete: a failure that depends on one is "not provable".
+An atom is `new(buffer)`, a boolean or enum name, a numeric name compared with literals, or
+a pair of numeric names compared with each other. Numeric names get one representative value
+for every region their literals cut the number line into, so comparisons against constants
+are decided exactly. A pair of numeric names gets the three orders of its two values (<, =,
+>), so `x < y` and `x >= y` are proven complementary; but pairs and thresholds are enumerated
+independently of each other (`opaque`), and some combinations may be impossible (x < y,
+y < z, x > z), so a proof stays sound but may be incomplete: a failure found while an opaque
+atom is present is reported as "not provable", a warning, never as an error.
 """
 
 from __future__ import annotations
@@ -14,23 +17,31 @@ from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from redcube.expr.bound import Lit, Var, _OPS
+from redcube.expr.bound import _OPS, Lit, Var
 from redcube.expr.parse import And, Cmp, New, Node, Not, Or
-from redcube.expr.render import to_unicode
 
 MAX_ASSIGNMENTS = 1 << 16
 
 
 @dataclass(frozen=True)
 class Atom:
-    key: tuple[str, str]  # ("new", buffer) | ("var", dotted) | ("cmp", text)
-    domain: tuple[Any, ...]
+    key: tuple[str, str]  # ("new", buffer) | ("var", dotted) | ("pair", "a, b")
+    domain: tuple[Any, ...]  # a pair's domain is the signs of a - b: -1, 0, 1
     opaque: bool = False
+    names: tuple[str, ...] = ()  # a pair's two names, in order
 
     @property
     def label(self) -> str:
         kind, name = self.key
+        if kind == "pair":
+            return " vs ".join(self.names)
         return f"new({name})" if kind == "new" else name
+
+    def describe(self, value: Any) -> str:
+        """`label = value`; for a pair, the order it stands for, e.g. 'x < y'."""
+        if self.key[0] == "pair":
+            return f"{self.names[0]} {'<' if value < 0 else '=' if value == 0 else '>'} {self.names[1]}"
+        return f"{self.label} = {value_text(value)}"
 
 
 def _walk(node: Node) -> Iterator[Node]:
@@ -46,7 +57,14 @@ def _walk(node: Node) -> Iterator[Node]:
 
 
 def _is_opaque(cmp: Cmp) -> bool:
+    """Whether `cmp` compares two numeric names (decided by a pair atom, not by values)."""
     return isinstance(cmp.left, Var) and isinstance(cmp.right, Var) and cmp.left.ref.vtype.is_numeric
+
+
+def _pair(cmp: Cmp) -> tuple[tuple[str, str], bool]:
+    """The pair atom's key for a comparison of two numeric names, and whether it is flipped."""
+    a, b = cmp.left.ref.dotted, cmp.right.ref.dotted  # type: ignore[attr-defined]
+    return (("pair", f"{a}, {b}"), False) if a <= b else (("pair", f"{b}, {a}"), True)
 
 
 def atoms_of(nodes: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> list[Atom]:
@@ -60,8 +78,10 @@ def atoms_of(nodes: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> l
             if isinstance(n, New):
                 found.setdefault(("new", n.buffer), Atom(("new", n.buffer), (False, True)))
             elif isinstance(n, Cmp) and _is_opaque(n):
-                key = ("cmp", to_unicode(n))
-                found.setdefault(key, Atom(key, (False, True), opaque=True))
+                key, _ = _pair(n)
+                names = tuple(sorted((n.left.ref.dotted, n.right.ref.dotted)))  # type: ignore[attr-defined]
+                domain = (0,) if names[0] == names[1] else (-1, 0, 1)
+                found.setdefault(key, Atom(key, domain, opaque=True, names=names))
             elif isinstance(n, Cmp):
                 for side, other in ((n.left, n.right), (n.right, n.left)):
                     if isinstance(side, Var) and side.ref.vtype.is_numeric and isinstance(other, Lit):
@@ -126,21 +146,25 @@ def evaluate(node: Node, env: Mapping[tuple[str, str], Any]) -> Any:
         return any(evaluate(p, env) for p in node.operands)
     if isinstance(node, Cmp):
         if _is_opaque(node):
-            return env[("cmp", to_unicode(node))]
+            key, flipped = _pair(node)
+            sign = -env[key] if flipped else env[key]
+            return bool(_OPS[node.op](sign, 0))
         return bool(_OPS[node.op](evaluate(node.left, env), evaluate(node.right, env)))
     raise TypeError(f"not a bound predicate: {node!r}")
 
 
+def value_text(value: Any) -> str:
+    """A value as predicates write it: true/false, 3 rather than 3.0, FREE."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    return str(value)
+
+
 def describe(env: Mapping[tuple[str, str], Any], atoms: Sequence[Atom]) -> str:
-    parts = []
-    for a in atoms:
-        value = env[a.key]
-        if isinstance(value, bool):
-            value = "true" if value else "false"
-        elif isinstance(value, float) and value.is_integer():
-            value = int(value)
-        parts.append(f"{a.label} = {value}")
-    return ", ".join(parts)
+    """An assignment as text, e.g. 'new(x_r) = false, STATUS = BUSY'."""
+    return ", ".join(a.describe(env[a.key]) for a in atoms)
 
 
 @dataclass

@@ -123,11 +123,19 @@ def _bind(node: Node, scope: Scope, expect: ValueType | None) -> tuple[Node, Val
             if node.name not in expect.values:
                 raise ExprError(
                     f"'{node.name}' is not a value of {expect}", node.col,
+                    hint=f"its values: {', '.join(expect.values)}",
                 )
             return Lit(node.col, node.name, expect), expect
         try:
             ref = scope.resolve(node.name, node.field, node.col)
         except ExprError as exc:
+            if node.field is None and expect is not None and expect.kind == "enum" \
+                    and exc.message.startswith("unknown name"):
+                raise ExprError(
+                    f"'{node.name}' is not a value of {expect}", node.col,
+                    hint=Scope._close(node.name, list(expect.values))
+                    or f"its values: {', '.join(expect.values)}",
+                ) from None
             if exc.hint is None and node.field is None:
                 exc.hint = Scope._close(node.name, scope.names() + sorted(scope.enum_values()))
             raise
@@ -167,7 +175,10 @@ def _const(node: Const, expect: ValueType | None) -> tuple[Node, ValueType]:
         return Lit(node.col, value, ValueType("float")), ValueType("float")
     if expect is not None and expect.kind == "enum" and value in expect.values:
         return Lit(node.col, value, expect), expect
-    raise ExprError(f"string {value!r} is not a value of the enum it is compared with", node.col)
+    if expect is not None and expect.kind == "enum":
+        raise ExprError(f"{value!r} is not a value of {expect}", node.col,
+                        hint=f"its values: {', '.join(expect.values)}")
+    raise ExprError(f"string {value!r} can be compared only with an enum", node.col)
 
 
 def _cmp(node: Cmp, scope: Scope) -> Node:
@@ -175,7 +186,7 @@ def _cmp(node: Cmp, scope: Scope) -> Node:
     right, rtype = _bind(node.right, scope, ltype)
     if ltype.is_numeric and rtype.is_numeric:
         if ltype.unit and rtype.unit and ltype.unit != rtype.unit:
-            raise ExprError(f"comparing {ltype.unit} with {rtype.unit}", node.col)
+            raise ExprError(f"cannot compare {ltype} with {rtype}: the units differ", node.col)
         return Cmp(node.col, node.op, left, right)
     if ltype.kind != rtype.kind or ltype.kind in ("pose", "vector", "image", "any"):
         raise ExprError(f"cannot compare {ltype} with {rtype}", node.col)

@@ -76,6 +76,7 @@ class Cmp(Node):
 
 
 _CMP = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">="}
+_REFUSED_CMP = {ast.In: "in", ast.NotIn: "not in", ast.Is: "is", ast.IsNot: "is not"}
 FUNCTIONS = ("new",)
 _CONSTANT_NAMES = {"true": True, "false": False, "True": True, "False": False}
 
@@ -91,30 +92,64 @@ def parse_predicate(text: str) -> Node:
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
-        col = max((exc.offset or 1) - 1, 0) + (len(text) - len(text.lstrip()))
-        raise ExprError(f"syntax error in condition: {exc.msg}", col) from None
+        lead = len(text) - len(text.lstrip())
+        if not exc.offset:  # Python places input that ends too early at offset 0
+            raise ExprError("syntax error in condition: it ends too early", lead + len(text.strip()),
+                            hint="something is missing at the end, e.g. the right side of a comparison"
+                            ) from None
+        raise ExprError(f"syntax error in condition: {exc.msg}", exc.offset - 1 + lead) from None
     except (ValueError, MemoryError, RecursionError):
         raise ExprError("condition cannot be parsed", 0) from None
-    shift = len(text) - len(text.lstrip())
+    cols = _Cols(text.strip(), len(text) - len(text.lstrip()))
+    _refuse_private(tree, cols)
     try:
-        return _convert(tree.body, shift)
+        return _convert(tree.body, cols)
     except RecursionError:
         raise ExprError("condition nested too deeply", 0) from None
 
 
-def _convert(node: ast.AST, shift: int) -> Node:
-    col = getattr(node, "col_offset", 0) + shift
+@dataclass(frozen=True)
+class _Cols:
+    """Maps `ast`'s UTF-8 byte offsets in the stripped text to 0-based columns of the original."""
+
+    text: str
+    shift: int
+
+    def __call__(self, byte_offset: int) -> int:
+        if self.text.isascii():
+            return byte_offset + self.shift
+        head = self.text.encode("utf-8")[:byte_offset].decode("utf-8", errors="ignore")
+        return len(head) + self.shift
+
+
+def _refuse_private(tree: ast.AST, cols: _Cols) -> None:
+    """Refuse dunder names and private attributes wherever they are, before anything else."""
+    found: list[tuple[int, str]] = []
+    for n in ast.walk(tree):
+        if isinstance(n, ast.Name) and n.id.startswith("__"):
+            found.append((cols(n.col_offset), n.id))
+        elif isinstance(n, ast.Attribute) and n.attr.startswith("_"):
+            end = getattr(n, "end_col_offset", None)
+            col = cols(end) - len(n.attr) if end is not None else cols(n.col_offset)
+            found.append((col, n.attr))
+    if found:
+        col, name = min(found)
+        raise ExprError(f"name '{name}' is not allowed: names starting with '_' are private", col)
+
+
+def _convert(node: ast.AST, cols: _Cols) -> Node:
+    col = cols(getattr(node, "col_offset", 0))
     if isinstance(node, ast.BoolOp):
-        parts = tuple(_convert(v, shift) for v in node.values)
+        parts = tuple(_convert(v, cols) for v in node.values)
         return And(col, parts) if isinstance(node.op, ast.And) else Or(col, parts)
     if isinstance(node, ast.UnaryOp):
         if isinstance(node.op, ast.Not):
-            return Not(col, _convert(node.operand, shift))
+            return Not(col, _convert(node.operand, cols))
         if isinstance(node.op, ast.USub) and _is_number(node.operand):
             return Const(col, -node.operand.value)  # type: ignore[attr-defined]
         raise ExprError("only 'not' and a minus sign before a number are allowed here", col)
     if isinstance(node, ast.Compare):
-        return _compare(node, col, shift)
+        return _compare(node, col, cols)
     if isinstance(node, ast.Name):
         if node.id.startswith("__"):
             raise ExprError(f"name '{node.id}' is not allowed", col)
@@ -137,20 +172,24 @@ def _convert(node: ast.AST, shift: int) -> Node:
 _ALLOWED = "allowed: not, and, or, parentheses, == != < <= > >=, names, buffer.field, numbers, new(buffer)"
 
 
-def _compare(node: ast.Compare, col: int, shift: int) -> Node:
+def _compare(node: ast.Compare, col: int, cols: _Cols) -> Node:
     operands = [node.left, *node.comparators]
     pairs: list[Node] = []
     for op, left, right in zip(node.ops, operands, operands[1:], strict=False):
         if type(op) not in _CMP:
-            raise ExprError(f"operator '{type(op).__name__}' is not allowed", col, hint=_ALLOWED)
-        pairs.append(Cmp(col, _CMP[type(op)], _convert(left, shift), _convert(right, shift)))
+            word = _REFUSED_CMP.get(type(op), type(op).__name__)
+            raise ExprError(f"operator '{word}' is not allowed", col, hint=_ALLOWED)
+        pairs.append(Cmp(col, _CMP[type(op)], _convert(left, cols), _convert(right, cols)))
     return pairs[0] if len(pairs) == 1 else And(col, tuple(pairs))
 
 
 def _call(node: ast.Call, col: int) -> Node:
     if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
+        what = f"'{node.func.id}()'" if isinstance(node.func, ast.Name) else "a method or expression"
         raise ExprError(
-            "only the predicate function new(buffer) may be called", col, hint=_ALLOWED
+            f"calling {what} is not allowed: the only predicate function is new(buffer)",
+            col,
+            hint=_ALLOWED,
         )
     if node.keywords or len(node.args) != 1 or not isinstance(node.args[0], ast.Name):
         raise ExprError("new() takes exactly one input buffer name", col)

@@ -52,7 +52,8 @@ def _render(
             sep = conj if isinstance(n, And) else disj
             text = sep.join(go(p, prec) for p in n.operands)
         elif isinstance(n, Cmp):
-            text = f"{leaf(n.left)} {ops[n.op]} {leaf(n.right)}"
+            # An operand may itself be a condition, as in `(a and b) == c`.
+            text = f"{go(n.left, 5)} {ops[n.op]} {go(n.right, 5)}"
             prec = 4
         else:
             return leaf(n)

@@ -51,8 +51,9 @@ def check_subsystem(sub: ir.Subsystem, file: str) -> tuple[list[Diagnostic], lis
                                       "warning"))
     elif verdict.proven:
         over = ", ".join(a.label for a in verdict.atoms) or "no atoms"
+        plural = "s" * (verdict.checked != 1)
         facts.append(f"{sub.name}: initial conditions of {names} are mutually exclusive and exhaustive "
-                     f"(proven over {verdict.checked} assignments of {over})")
+                     f"(proven over {verdict.checked} assignment{plural} of {over})")
     else:
         diagnostics += _selection_failures(sub, verdict, behaviours, where)
     diagnostics += _reachability(sub, behaviours, fixed)
@@ -66,6 +67,8 @@ def _selection_failures(sub: ir.Subsystem, verdict: analysis.SelectionVerdict,
     out = []
     severity = "warning" if verdict.uncertain else "error"
     prefix = "not provable: " if verdict.uncertain else ""
+    maybe = ("; redcube cannot tell whether that situation can occur, since it does not decide "
+             "comparisons between two numeric names by value: check it by hand") if verdict.uncertain else ""
     if verdict.overlap is not None:
         env, holding = verdict.overlap
         both = " and ".join(behaviours[i].name for i in holding)
@@ -73,13 +76,13 @@ def _selection_failures(sub: ir.Subsystem, verdict: analysis.SelectionVerdict,
         out.append(Diagnostic(
             loc, f"{prefix}initial conditions of {both} in {sub.name} are not mutually exclusive: "
                  f"both hold when {analysis.describe(env, verdict.atoms)}", severity,
-            "make the conditions exclude each other, e.g. add the negation of one to the other"))
+            "make the conditions exclude each other, e.g. add the negation of one to the other" + maybe))
     if verdict.gap is not None:
         out.append(Diagnostic(
             where, f"{prefix}initial conditions in {sub.name} are not exhaustive: none of "
                    f"{', '.join(b.name for b in behaviours)} holds when "
                    f"{analysis.describe(verdict.gap, verdict.atoms)}", severity,
-            "add a behaviour (e.g. Idle) whose initial condition covers that case"))
+            "add a behaviour (e.g. Idle) whose initial condition covers that case" + maybe))
     return out
 
 
@@ -88,7 +91,7 @@ def _reachability(sub: ir.Subsystem, behaviours: list[ir.Behaviour], fixed: dict
     out = []
     for b in behaviours:
         if analysis.satisfiable(b.initial, fixed) is False:
-            consts = ", ".join(f"{k} = {v}" for k, v in fixed.items())
+            consts = ", ".join(f"{k} = {analysis.value_text(v)}" for k, v in fixed.items())
             out.append(Diagnostic(
                 b.initial_location or Location(""),
                 f"behaviour {b.name} of {sub.name} is unreachable: its initial condition never holds"
@@ -104,7 +107,8 @@ def _ending(sub: ir.Subsystem, b: ir.Behaviour, fixed: dict[str, Any], behaviour
     atoms = analysis.atoms_of([b.initial, b.terminal], fixed)
     if analysis.count(atoms) > analysis.MAX_ASSIGNMENTS:
         return []
-    frozen = [a for a in atoms if a.key[0] == "var" and a.key[1] in frozen_names]
+    frozen = [a for a in atoms if (a.key[0] == "var" and a.key[1] in frozen_names)
+              or (a.key[0] == "pair" and set(a.names) <= frozen_names)]
     for env in analysis.assignments(frozen + [a for a in atoms if a not in frozen]):
         if not analysis.evaluate(b.initial, env):
             continue
