@@ -95,13 +95,13 @@ def _write(path: Path, text: str) -> Path:
 
 def prepare_folder(folder: Path) -> None:
     """Create `folder` (and parents); ExportError when that is impossible."""
+    if folder.exists() and not folder.is_dir():
+        raise ExportError(f"the output path {folder} is not a folder")
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         reason = exc.strerror or exc
         raise ExportError(f"cannot create the output folder {folder}: {reason}") from exc
-    if not folder.is_dir():
-        raise ExportError(f"the output path {folder} is not a folder")
 
 
 def render_with_dot(dot_file: Path, fmt: str, program: str) -> Path:

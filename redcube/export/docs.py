@@ -41,7 +41,7 @@ def spec_name(spec: Path, out: Path | None) -> str:
     """The spec as the document names it: relative to the document, with '/'."""
     if out is None:
         return spec.name
-    rel = os.path.relpath(spec.resolve(), out.resolve().parent)
+    rel = os.path.relpath(os.path.abspath(spec), os.path.abspath(out.parent))
     return Path(rel).as_posix()
 
 
