@@ -14,7 +14,7 @@ from typing import Any
 
 from redcube.errors import Diagnostic, Location
 from redcube.expr.bound import Ref, Scope, bind
-from redcube.expr.parse import ExprError, Node, parse_predicate
+from redcube.expr.parse import And, Cmp, ExprError, Name, New, Node, Not, Or, parse_predicate
 from redcube.spec import ir
 from redcube.spec.bindings import BindingError, resolve_binding
 from redcube.spec.model import (
@@ -40,6 +40,7 @@ class Builder:
         self.model = model
         self.doc = doc
         self.diagnostics: list[Diagnostic] = []
+        self.broken: set[tuple[str, str]] = set()  # (subsystem, buffer) already reported
         self.spec_dir = Path(doc.file).resolve().parent if doc.file and not doc.file.startswith("<") else None
 
     # -- reporting ---------------------------------------------------------------------
@@ -94,9 +95,15 @@ class Builder:
     def check_agent_kinds(self, agent_name: str) -> None:
         subs = self.model.agents[agent_name].subsystems
         controls = [n for n, s in subs.items() if s.kind == "control"]
-        if len(controls) != 1:
-            self.error(("agents", agent_name, "subsystems"),
-                       f"agent '{agent_name}' must have exactly one control subsystem, has {len(controls)}")
+        path: P = ("agents", agent_name, "subsystems")
+        if not controls:
+            self.error(path, f"agent '{agent_name}' has no control subsystem", key=True,
+                       hint="an agent has exactly one subsystem of kind 'control'")
+        for extra in controls[1:]:
+            self.error(path + (extra, "kind"),
+                       f"agent '{agent_name}' must have exactly one control subsystem; "
+                       f"'{extra}' is a second one (after '{controls[0]}')",
+                       hint="split it into another agent, or make it a virtual effector or receptor")
 
     def plant(self) -> ir.Plant | None:
         plant = self.model.plant
@@ -208,18 +215,24 @@ class Builder:
         peer_key = "from" if direction == "in" else "to"
         peer_fields = self.peer_fields(agent, sub, name, direction, peer_text, path + (peer_key,))
         if peer_fields is None:
+            self.broken.add((sub, name))
             return None
         peer, _, peer_buffer = peer_text.partition(".")
         own = {f: self.field(f, fm, path + ("fields", f)) for f, fm in (bm.fields or {}).items()}
         if bm.fields is None:
+            if peer_fields == "undeclared" and direction == "out":
+                self.broken.add((sub, name))  # reported once, by the input buffer at the other end
+                return None
             if peer_fields == "undeclared":
                 self.error(path, f"buffer '{name}' declares no fields and neither does its peer '{peer_text}'",
                            hint="declare 'fields' on one side of the connection")
+                self.broken.add((sub, name))
                 return None
             fields = peer_fields
         else:
             fields = own
-            if isinstance(peer_fields, dict):
+            if isinstance(peer_fields, dict) and (direction == "in" or "." not in peer_text):
+                # Both ends declare fields: compare them once, at the input buffer.
                 self.compare_fields(own, peer_fields, peer_text, path)
         return ir.Buffer(name, direction, peer, peer_buffer or None, fields, bm.symbol, bm.meaning,
                          bm.extension, self.doc.locate(path, key=True))
@@ -229,7 +242,7 @@ class Builder:
         for f in sorted(set(own) | set(peer)):
             if f not in peer:
                 self.error(path + ("fields", f), f"field '{f}' is not in the peer '{peer_text}'", key=True,
-                           hint=did_you_mean(f, peer))
+                           hint=did_you_mean(f, peer) or f"'{peer_text}' has: {', '.join(peer) or 'no fields'}")
             elif f not in own:
                 self.error(path + ("fields",), f"field '{f}' of the peer '{peer_text}' is missing here")
             elif own[f].vtype != peer[f].vtype:
@@ -253,7 +266,12 @@ class Builder:
             return None
         peer_model = self.raw[peer][1]
         if kind != "control" and peer_model.kind != "control":
-            self.error(path, "virtual effectors and receptors exchange data only with their control subsystem")
+            inputs = peer_model.inputs
+            reported_there = direction == "out" and peer_buffer in inputs \
+                and inputs[peer_buffer].from_ == f"{sub}.{name}"
+            if not reported_there:  # else the input buffer at the other end reports it, once
+                self.error(path, "virtual effectors and receptors exchange data only with their "
+                           "control subsystem")
             return None
         others = peer_model.outputs if direction == "in" else peer_model.inputs
         side = "output" if direction == "in" else "input"
@@ -262,15 +280,29 @@ class Builder:
             return None
         back = others[peer_buffer]
         back_text = back.to if direction == "in" else back.from_
+        if back_text != f"{sub}.{name}" and not self.names_buffer(agent, back_text, direction):
+            return None  # the peer's own reference is wrong; it is reported there
         if back_text != f"{sub}.{name}":
             self.error(path, f"'{peer_text}' is connected to '{back_text}', not to '{sub}.{name}'",
-                       hint=f"set its '{'to' if direction == 'in' else 'from'}' to {sub}.{name}")
+                       hint=f"a buffer has one peer: set its '{'to' if direction == 'in' else 'from'}' to "
+                            f"{sub}.{name}, or give '{peer}' another buffer for '{sub}.{name}'")
             return None
         if back.fields is None:
             return "undeclared"
         peer_path: P = ("agents", agent, "subsystems", peer, "outputs" if direction == "in" else "inputs",
                         peer_buffer)
         return {f: self.field(f, fm, peer_path + ("fields", f)) for f, fm in back.fields.items()}
+
+    def names_buffer(self, agent: str, text: str, direction: str) -> bool:
+        """Whether a peer's own reference `text` names something that exists (a device, or a
+        buffer of this agent on the side it needs); when not, that peer reports it."""
+        if "." not in text:
+            return text in self.devices
+        peer, _, buf = text.partition(".")
+        if peer not in self.raw or self.raw[peer][0] != agent:
+            return False
+        s = self.raw[peer][1]
+        return buf in (s.inputs if direction == "in" else s.outputs)
 
     def device_peer(self, sub: str, kind: str, direction: str, device: str, path: P
                     ) -> dict[str, ir.Field] | None:
@@ -290,6 +322,21 @@ class Builder:
             self.error(path, f"device '{device}' has no {'outputs' if direction == 'in' else 'inputs'}")
             return None
         return dict(fields)
+
+
+def buffers_named(node: Node) -> list[str]:
+    """Names used as buffers in an unbound predicate: `x` in new(x) and in x.field."""
+    if isinstance(node, New):
+        return [node.buffer]
+    if isinstance(node, Name):
+        return [node.name] if node.field else []
+    if isinstance(node, Not):
+        return buffers_named(node.operand)
+    if isinstance(node, (And, Or)):
+        return [b for p in node.operands for b in buffers_named(p)]
+    if isinstance(node, Cmp):
+        return buffers_named(node.left) + buffers_named(node.right)
+    return []
 
 
 def default_value(vtype: ValueType) -> Any:
@@ -326,14 +373,21 @@ class BehaviourBuilder:
 
     def condition(self, text: str | bool, path: P) -> Node | None:
         source = ("true" if text else "false") if isinstance(text, bool) else text
+        parsed = None
         try:
-            return bind(parse_predicate(source), self.scope())
+            parsed = parse_predicate(source)
+            return bind(parsed, self.scope())
         except ExprError as exc:
             self.ok = False
             if self.incomplete and exc.message.startswith("unknown name"):
                 return None  # a block that did not resolve would have defined it
+            if parsed is not None and self.broken_inputs() & set(buffers_named(parsed)):
+                return None  # it reads a buffer whose own error is reported
             self.b.expr_error(path, exc)
             return None
+
+    def broken_inputs(self) -> set[str]:
+        return {b for s, b in self.b.broken if s == self.sub.name}
 
     def build(self) -> ir.Behaviour | None:
         m = self.model
@@ -359,6 +413,8 @@ class BehaviourBuilder:
             return self.sub.memory
         if target in self.sub.outputs:
             return self.sub.outputs[target].fields
+        if (self.sub.name, target) in self.b.broken:
+            return None  # the buffer's own error is reported
         self.b.error(path, f"unknown target '{target}': expected 'memory' or an output buffer",
                      hint=did_you_mean(target, ["memory", *self.sub.outputs]))
         return None
@@ -392,7 +448,7 @@ class BehaviourBuilder:
             spath = path + ("set", fname)
             if fname not in fields:
                 self.b.error(spath, f"'{tm.target}' has no field '{fname}'", key=True,
-                             hint=did_you_mean(fname, fields))
+                             hint=did_you_mean(fname, fields) or f"its fields: {', '.join(fields) or 'none'}")
                 ok = False
                 continue
             ftype = fields[fname].vtype
@@ -420,6 +476,8 @@ class BehaviourBuilder:
 
     def reference(self, text: str, path: P, expected: ValueType, what: str) -> Ref | None:
         name, _, fld = text.strip().partition(".")
+        if name in self.broken_inputs():
+            return None  # the buffer's own error is reported
         try:
             ref = self.scope().resolve(name, fld or None, 0)
         except ExprError as exc:
@@ -433,6 +491,14 @@ class BehaviourBuilder:
             self.b.error(path, f"{what} is {expected} but '{text}' is {ref.vtype}")
             return None
         return ref
+
+    def defined(self, name: str) -> bool:
+        """Whether a bare name resolves (or may, after a block that did not resolve)."""
+        try:
+            self.scope().resolve(name, None, 0)
+        except ExprError:
+            return self.incomplete
+        return True
 
     def block(self, bm: BlockModel, path: P) -> ir.BlockUse | None:
         try:
@@ -465,6 +531,13 @@ class BehaviourBuilder:
             ok = False
         inputs = {}
         for port, ptype in decl.reads.items():
+            if port not in wiring and not self.defined(port):
+                self.b.error(path + ("call",), f"block '{bm.call}' reads '{port}', which nothing defines "
+                             "(no memory field or earlier block result has that name)",
+                             hint=f"wire it: in: {{{port}: NAME}}"
+                             + (f"; {close}" if (close := did_you_mean(port, self.scope().names())) else ""))
+                ok = False
+                continue
             source = wiring.get(port, port)
             where = path + ("in", port) if port in wiring else path + ("call",)
             ref = self.reference(source, where, ptype, f"input '{port}' of {decl.name}")

@@ -21,12 +21,16 @@ def test_redcube_block_resolves() -> None:
 
 
 @pytest.mark.parametrize("call", ["os:system", "subprocess:run", "this:s", "builtins:eval"])
-def test_other_modules_are_refused_before_import(call: str, monkeypatch: pytest.MonkeyPatch,
-                                                 tmp_path: Path) -> None:
+def test_other_modules_are_refused_before_import(
+    call: str, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
     imported: list[str] = []
     real = importlib.import_module
-    monkeypatch.setattr(bindings.importlib, "import_module",
-                        lambda name, *a: imported.append(name) or real(name, *a))
+    monkeypatch.setattr(
+        bindings.importlib,
+        "import_module",
+        lambda name, *a: imported.append(name) or real(name, *a),
+    )
     was_loaded = "this" in sys.modules
     with pytest.raises(BindingError) as info:
         resolve_binding(call, tmp_path)
@@ -61,13 +65,15 @@ def test_a_redcube_module_that_fails_to_import_is_reported(monkeypatch: pytest.M
         raise SyntaxError("invalid syntax (half_written.py, line 3)")
 
     monkeypatch.setattr(bindings.importlib, "import_module", broken)
-    with pytest.raises(BindingError, match="importing block module 'redcube.half_written' failed: "
-                                           "SyntaxError"):
+    with pytest.raises(
+        BindingError, match="importing block module 'redcube.half_written' failed: SyntaxError"
+    ):
         resolve_binding("redcube.half_written:f", None)
 
 
 def test_a_missing_dependency_is_not_reported_as_a_missing_module(
-        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     def needs(name: str, *args: object) -> None:
         raise ModuleNotFoundError("No module named 'somedep'", name="somedep")
 

@@ -102,9 +102,15 @@ def test_excerpt_replaces_control_characters(tmp_path: Path) -> None:
 
 def test_many_pydantic_errors_are_all_located(tmp_path: Path) -> None:
     path = tmp_path / "two.yaml"
-    path.write_text("redcube: 1\nname: 3x\nagents:\n  a:\n    subsystems:\n      c:\n"
-                    "        kind: control\n        period_ms: 0\n        behaviours: {}\n")
+    path.write_text(
+        "redcube: 1\nname: 3x\nagents:\n  a:\n    subsystems:\n      c:\n"
+        "        kind: control\n        period_ms: 0\n        behaviours: {}\n"
+    )
     got = {(d.location.line, d.location.col, d.message) for d in check_spec(path).diagnostics}
     assert (2, 7, "name: String should match pattern '^[A-Za-z_][A-Za-z0-9_]*$'") in got
     assert (8, 20, "period_ms: Input should be greater than 0") in got
-    assert (9, 21, "behaviours: Dictionary should have at least 1 item after validation, not 0") in got
+    assert (
+        9,
+        21,
+        "behaviours: Dictionary should have at least 1 item after validation, not 0",
+    ) in got

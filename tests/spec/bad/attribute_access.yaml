@@ -1,0 +1,14 @@
+# expect: 14:42: error: attribute access is allowed only as buffer.field
+redcube: 1
+name: tiny
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 10
+        memory:
+          mode: {type: enum, values: [FREE, BUSY], init: FREE}
+          x: {type: float, unit: m, init: 0.0}
+        behaviours:
+          Run: {initial: true, terminal: mode.value.real == 1}

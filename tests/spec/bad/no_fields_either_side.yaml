@@ -1,0 +1,28 @@
+# expect: 26:16: error: buffer 'cmd' declares no fields and neither does its peer 'c.cmd'
+redcube: 1
+name: pair
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 10
+        memory:
+          w: {type: float, unit: m, init: 0.0}
+        outputs:
+          cmd:
+            to: e.cmd
+        behaviours:
+          Run:
+            initial: true
+            terminal: false
+            transitions:
+              - target: cmd
+                set: {}
+      e:
+        kind: virtual_effector
+        period_ms: 1
+        inputs:
+          cmd: {from: c.cmd}
+        behaviours:
+          Run: {initial: true, terminal: false}

@@ -1,0 +1,17 @@
+# expect: 7:7: error: initial conditions in c are not exhaustive: none of Below, Above holds when x = 0.5
+redcube: 1
+name: fsm
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 10
+        memory:
+          mode: {type: enum, values: [FREE, BUSY], init: FREE}
+          ready: {type: bool, init: false}
+          x: {type: float, unit: m, init: 0.0}
+          y: {type: float, unit: m, init: 0.0}
+        behaviours:
+          Below: {initial: x < 0.5, terminal: true}
+          Above: {initial: x > 0.5, terminal: true}

@@ -1,0 +1,30 @@
+# expect: 23:22: error: transition to 'cmd' does not set u
+redcube: 1
+name: pair
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 10
+        memory:
+          w: {type: float, unit: m, init: 0.0}
+        outputs:
+          cmd:
+            to: e.cmd
+            fields:
+              u: {type: float, unit: m}
+        behaviours:
+          Run:
+            initial: true
+            terminal: false
+            transitions:
+              - target: cmd
+                set: {}
+      e:
+        kind: virtual_effector
+        period_ms: 1
+        inputs:
+          cmd: {from: c.cmd}
+        behaviours:
+          Run: {initial: true, terminal: false}

@@ -1,0 +1,2 @@
+# expect: 1:1: error: a spec is a mapping of keys, not a str
+just some words
