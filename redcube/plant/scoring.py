@@ -75,15 +75,16 @@ class Scorer:
         self.container = container
         self.dt = dt
         self.live: dict[int, _Live] = {}
+        self.binned_bodies: dict[int, int] = {}
 
     def add(self, record: CubeRecord, body: int) -> None:
         """Start following a newly spawned cube."""
         self.live[record.id] = _Live(record, body, self.belt.top + record.size_m / 2)
 
     def body_of(self, cube_id: int) -> int | None:
-        """The PyBullet body of a live (or binned and kept) cube."""
+        """The PyBullet body of a live or binned (kept) cube; None once it was removed."""
         item = self.live.get(cube_id)
-        return item.body if item else None
+        return item.body if item else self.binned_bodies.get(cube_id)
 
     def update(self, time_s: float) -> None:
         """Advance every live cube's grasp/release/rest state by one step."""
@@ -163,7 +164,9 @@ class Scorer:
         rec = item.record
         rec.outcome, rec.final, rec.end_s = outcome, True, time_s
         del self.live[rec.id]
-        if outcome != "binned":
+        if outcome == "binned":
+            self.binned_bodies[rec.id] = item.body
+        else:
             p.removeBody(item.body, physicsClientId=self.client)
 
     def stop(self, time_s: float) -> None:

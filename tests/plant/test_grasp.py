@@ -21,6 +21,8 @@ def test_pick_transport_at_1_mps_and_bin(make_cell, size: float) -> None:
     assert record.release_s > record.grasp_s
     assert record.grasp_error_mm is not None and record.grasp_error_mm < 2.0
     assert len(cell.cubes) == 1
+    position, _ = cell.cube_pose(0)  # binned cubes stay in the simulation
+    assert abs(position[0] - 0.35) < 0.15 and abs(position[1] + 0.15) < 0.15
 
 
 def test_coupled_fingers_centre_an_offset_cube(make_cell) -> None:

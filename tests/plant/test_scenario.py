@@ -88,3 +88,19 @@ def test_bad_values_are_reported_with_a_location(tmp_path: Path, text: str, mess
     assert any(message in e for e in errors), errors
     prefix = f"{tmp_path / 'bad.yaml'}:"
     assert all(e.startswith(prefix) and e[len(prefix) :].split(":")[0].isdigit() for e in errors)
+
+
+def test_typos_inside_a_list_item_and_at_the_top_are_both_reported(tmp_path: Path) -> None:
+    text = (
+        "cubes:\n  colors:\n    - {name: red, rgb: [1, 0, 0], targte: true}\n"
+        "camra:\n  dropout: 0.1\n"
+    )
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(SpecError) as info:
+        load_scenario(path)
+    found = [(str(d.location), d.message, d.hint) for d in info.value.diagnostics]
+    assert found == [
+        (f"{path}:3:35", "unknown key 'targte'", "did you mean 'target'?"),
+        (f"{path}:4:1", "unknown key 'camra'", "did you mean 'camera'?"),
+    ]

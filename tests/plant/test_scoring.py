@@ -43,6 +43,21 @@ def test_a_cube_lifted_and_let_go_off_target_is_dropped(make_cell) -> None:
     assert record.release_s is not None and record.release_s > record.grasp_s
 
 
+def test_a_cube_still_in_the_hand_at_the_cap_is_held(make_cell) -> None:
+    cell = make_cell(one_cube_scenario(0.035, speed=0.08, yaw_deg=[0, 0], lateral_m=[0, 0]))
+    servo = Servo(cell)
+    while not cell.cubes or cell.cube_pose(0)[0][0] < -0.40:
+        servo.hold(1)
+    rot = yaw_rotation(0.0)
+    approach(servo, 0, np.zeros(3), rot)
+    servo.opening = 0.025
+    servo.hold(400, cell.belt.direction * cell.belt_speed)
+    for _ in range(300):
+        servo.step_toward(servo.tcp().translation + np.array([0, 0, 0.002]), rot, np.zeros(3))
+    cell.scorer.stop(cell.time_s)  # what step() does when the cap is reached
+    assert cell.cubes[0].outcome == "held" and cell.cubes[0].final
+
+
 def test_the_time_cap_scores_what_is_left(make_cell) -> None:
     scenario = Scenario.model_validate(
         {"duration_s": 1.0, "belt": {"speed_mps": {"profile": "constant", "value": 0.01}}}
