@@ -28,8 +28,9 @@ class VideoWriter:
             self.last = cv2.resize(image, (SIDE_W, SIDE_H), interpolation=cv2.INTER_AREA)
         side = self.cell.render_side_view(SIDE_W, SIDE_H)
         frame = np.concatenate([self.last, side], axis=1)
-        cv2.putText(frame, f"t = {self.cell.time_s:6.2f} s", (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6,
-                    (255, 255, 255), 1, cv2.LINE_AA)
+        label = f"t = {self.cell.time_s:6.2f} s"
+        for color, thickness in (((255, 255, 255), 3), ((0, 0, 0), 1)):  # outlined: readable on any background
+            cv2.putText(frame, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6, color, thickness, cv2.LINE_AA)
         self.writer.append_data(frame)
 
     def close(self) -> None:
