@@ -25,9 +25,13 @@ def test_default_file_equals_the_model_defaults() -> None:
 
 
 @pytest.mark.parametrize("name", ["default", "belt_fast", "belt_slow", "distractors", "short"])
-def test_shipped_scenarios_load(name: str) -> None:
+def test_shipped_scenarios_load_and_run(make_cell, name: str) -> None:
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     assert any(c.target for c in scenario.cubes.colors)
+    cell = make_cell(scenario)
+    for _ in range(100):
+        cell.step()
+    assert len(cell.cubes) == 1 and cell.cubes[0].spawn_s == 0.0
 
 
 def test_fast_and_slow_use_the_ends_of_the_ranges() -> None:
