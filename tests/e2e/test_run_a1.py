@@ -75,3 +75,16 @@ def test_same_seed_same_trace(tmp_path):
     assert traces[0] == traces[1]
     images = [r for r in traces[0] if r.get("sub") == "r1_1"]
     assert images, "the receptor ran"
+
+
+def test_video_has_one_frame_per_camera_frame(tmp_path):
+    import imageio.v2 as imageio
+
+    video = tmp_path / "run.mp4"
+    result = CliRunner().invoke(app, ["run", str(SPECS / "agent_a1.yaml"), "--duration", "1", "--video", str(video),
+                                      "--quiet"])
+    assert result.exit_code == 0, result.output
+    reader = imageio.get_reader(str(video))
+    frames = sum(1 for _ in reader)
+    assert frames == 25
+    assert reader.get_meta_data()["size"] == (960, 360)
