@@ -128,3 +128,31 @@ def test_latex_document_compiles(traffic, tmp_path: Path, monkeypatch, with_grap
     run = _pdflatex(out)
     assert run.returncode == 0, run.stdout[-3000:]
     assert (tmp_path / "tl.pdf").stat().st_size > 10_000
+
+
+def test_markdown_parses_as_intended(traffic) -> None:
+    """Read back with a CommonMark parser (with tables): every table row has its header's
+    cells, every figure is a mermaid fence, every display formula a math fence, and no
+    spec text turned into emphasis or HTML."""
+    from markdown_it import MarkdownIt
+
+    text = render(traffic.system, [], "md", source="t.yaml", figures_dir="f")
+    parser = MarkdownIt("commonmark").enable("table")
+    tokens = parser.parse(text)
+    widths, cells = [], 0
+    for t in tokens:
+        if t.type == "tr_open":
+            cells = 0
+        elif t.type in ("td_open", "th_open"):
+            cells += 1
+        elif t.type == "tr_close":
+            widths.append(cells)
+        elif t.type == "thead_open":
+            widths.append(-1)
+    groups = "".join("|" if w == -1 else f"{w}," for w in widths).split("|")[1:]
+    assert all(len(set(g.strip(",").split(","))) == 1 for g in groups)
+    fences = [t.info for t in tokens if t.type == "fence"]
+    assert fences.count("mermaid") == 10 and set(fences) == {"mermaid", "math"}
+    html = parser.render(text)
+    assert "<em>" not in html.replace("<em>Block</em>", "")
+    assert "<script" not in html and "RED_AMBER" in html
