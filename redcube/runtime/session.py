@@ -50,10 +50,22 @@ def writable(path: Path | None, what: str) -> None:
         raise SpecError([Diagnostic(Location(str(path)), f"cannot write the {what}: it is a folder")])
 
 
+def needs_display(options: RunOptions) -> None:
+    """PyBullet's window needs an X display on Linux; without one it would end the process."""
+    import os
+    import sys
+
+    if options.gui and sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise SpecError([Diagnostic(Location("--gui"), "--gui needs a display, and none is set (DISPLAY)",
+                                    hint="run without --gui, or under a display server such as Xvfb")])
+
+
 def make_plant(system: ir.System, options: RunOptions) -> tuple[Plant | None, int]:
     """The spec's plant and the seed it runs with (the plant decides its default seed)."""
     if system.plant is None:
         return None, 0 if options.seed is None else options.seed
+    needs_display(options)
     if system.plant.model != "conveyor_cell":
         raise SpecError([Diagnostic(Location(system.file), f"unknown plant model '{system.plant.model}'",
                                     hint="the available plant is: conveyor_cell")])

@@ -82,3 +82,10 @@ def test_ctrl_c_keeps_the_trace_and_the_report(tmp_path):
     assert "interrupted" in err and "Traceback" not in err
     assert json.loads(report.read_text())["outcome"] == "interrupted"
     assert json.loads(trace.read_text().splitlines()[-1])["reason"] == "interrupted"
+
+
+def test_gui_without_a_display_is_a_clear_error(runner: CliRunner, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    result = runner.invoke(app, ["run", str(SPECS / "agent_a1.yaml"), "--gui", "--duration", "0.1"])
+    assert result.exit_code == 1 and "needs a display" in result.output
