@@ -43,12 +43,28 @@ def test_the_description_follows_the_seed_order(traffic) -> None:
            "`controller` | 100 ms | 1.39 m |" in text
 
 
-def test_the_description_marks_extensions(a1, traffic) -> None:
-    text = render(traffic.system, [], "md", source="t.yaml", figures_dir="f")
-    assert ("**Extension:** a lamp driver must never show green with red or amber, nor go "
-            "dark.") in text
-    a1_text = COMMITTED.read_text(encoding="utf-8") if COMMITTED.is_file() else ""
-    assert "gives `w_c` | $w_c$ | measured gripper opening. **Extension:**" in a1_text
+def _extensions(system) -> list[str]:
+    """The reason of everything in a system that says it extends the seed."""
+    out = [f.extension for d in system.devices.values()
+           for f in (*d.inputs.values(), *d.outputs.values())]
+    for sub in system.subsystems():
+        out += [f.extension for f in sub.memory.values()]
+        for buf in (*sub.inputs.values(), *sub.outputs.values()):
+            out += [buf.extension, *(f.extension for f in buf.fields.values())]
+        for b in sub.behaviours.values():
+            out.append(b.extension)
+            for tr in b.transitions:
+                out += [tr.extension, *(block.extension for block in tr.blocks)]
+    return [e for e in out if e]
+
+
+def test_the_description_marks_every_extension_with_its_reason(a1, traffic) -> None:
+    for result in (a1, traffic):
+        text = render(result.system, result.diagnostics, "md", source="s.yaml", figures_dir="f")
+        reasons = _extensions(result.system)
+        assert reasons
+        for reason in reasons:
+            assert f"**Extension:** {markdown.escape(reason.rstrip('.'))}." in text, reason
 
 
 def test_conditions_and_functions_are_latex(traffic) -> None:
