@@ -174,7 +174,7 @@ def _period(system: ir.System, name: str) -> int | None:
 
 def _length(value: float, unit: str) -> str:
     if unit == "m":
-        mm = value * 1000.0
+        mm = round(value * 1000.0, 9)  # 29.999999999999996 mm is 3 cm
         if mm >= 10 and math.isclose(mm % 10, 0, abs_tol=1e-9):
             return f"{mm / 10:g} cm"
         return f"{mm:g} mm"
