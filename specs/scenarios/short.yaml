@@ -1,5 +1,5 @@
 # A few cubes in about 15 s of spawning, for a quick end-to-end run.
-seed: 4
+seed: 14
 duration_s: 15
 belt:
   speed_mps: {profile: sine, min: 0.06, max: 0.10, period_s: 10}
