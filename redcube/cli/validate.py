@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -13,8 +14,8 @@ from redcube.spec.model import SpecModel
 
 
 def validate(
-    specs: list[Path] = typer.Argument(..., help="Spec files to check.", metavar="SPEC..."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print only problems."),
+    specs: Annotated[list[Path], typer.Argument(help="Spec files to check.", metavar="SPEC...")],
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
 ) -> None:
     """Check specs and prove what can be proved; exit 1 if any spec is invalid."""
     code = EXIT_OK
@@ -24,21 +25,28 @@ def validate(
         n_err, n_warn = len(result.errors), len(result.warnings)
         if not result.ok:
             code = EXIT_INVALID
-            out.print(f"{path}: invalid ({n_err} error{'s' * (n_err != 1)}, "
-                      f"{n_warn} warning{'s' * (n_warn != 1)})", markup=False)
+            out.print(f"{path}: invalid ({_count(n_err, 'error')}, {_count(n_warn, 'warning')})",
+                      markup=False)
             continue
         system = result.system
         assert system is not None
         subs = system.subsystems()
         behaviours = sum(len(s.behaviours) for s in subs)
-        blocks = sum(len(t.blocks) for s in subs for b in s.behaviours.values() for t in b.transitions)
-        out.print(f"{path}: valid: {len(system.agents)} agent{'s' * (len(system.agents) != 1)}, "
-                  f"{len(subs)} subsystems, {behaviours} behaviours, {blocks} blocks"
-                  + (f", {n_warn} warning{'s' * (n_warn != 1)}" if n_warn else ""), markup=False)
+        blocks = sum(len(t.blocks) for s in subs for b in s.behaviours.values()
+                     for t in b.transitions)
+        counts = [_count(len(system.agents), "agent"), _count(len(subs), "subsystem"),
+                  _count(behaviours, "behaviour"), _count(blocks, "block")]
+        if n_warn:
+            counts.append(_count(n_warn, "warning"))
+        out.print(f"{path}: valid: {', '.join(counts)}", markup=False)
         if not quiet:
             for fact in system.facts:
                 out.print(f"  {fact}", markup=False)
     raise typer.Exit(code)
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'s' * (n != 1)}"
 
 
 def schema() -> None:

@@ -94,3 +94,14 @@ def test_yes_no_on_off_are_names_not_booleans(tmp_path: Path) -> None:
     c = result.system.subsystem("c")  # type: ignore[union-attr]
     assert set(c.memory) == {"on", "light"}
     assert c.memory["light"].vtype.values == ("ON", "OFF") and c.memory["light"].init == "OFF"
+
+
+def test_counts_are_singular_for_one() -> None:
+    from spec_corpus import WARN
+
+    path = WARN / "unreachable.yaml"
+    result = CliRunner().invoke(app, ["validate", "-q", str(path)])
+    assert result.exit_code == 0
+    assert (
+        f"{path}: valid: 1 agent, 1 subsystem, 3 behaviours, 0 blocks, 1 warning" in result.output
+    )
