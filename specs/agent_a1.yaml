@@ -267,7 +267,7 @@ agents:
                     extension: velocity estimate and prediction, see track_p
                     in: {X_0C: T_0_C, X_CG: x_r.T_CG_c, t_img: x_r.t_img, w: x_r.w, p: track_p, v: track_v,
                          t_p: track_t, w_f: track_w, n: track_n}
-                    params: {gain_v: 0.3, gate_m: 0.03, lead_s: 0.01, max_speed: 0.2}
+                    params: {gain_v: 0.3, gate_m: 0.03, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2}
                   - call: redcube.agents.a1.control:object_in_gripper
                     label: object in the gripper frame
                     in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}
@@ -280,10 +280,15 @@ agents:
                     extension: the fingers come down only once over the cube, so they hit neither cube nor belt
                     in: {X_0E: X_0E_hat}
                     params: {hover_m: 0.10, slope: 2.0, yaw_slope_m_per_rad: 0.2}
+                  - call: redcube.agents.a1.tracking:around_the_base
+                    label: round the base
+                    extension: long moves go round the base, away from the singular axis
+                    in: {X_0E: X_0E_hat, direct: aligned}
+                    params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
                   - call: redcube.agents.a1.tracking:tracking_regulator
                     label: regulator R
                     extension: R for a moving target; 'arrived' stands for the seed's zero motion
-                    in: {error: target, v: v_next, X_0E: X_0E_hat}
+                    in: {error: routed, v: v_next, X_0E: X_0E_hat, aligned: direct_next}
                     params: {period_s: 0.01, max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002,
                              tolerance_rad: 0.035, gain: 0.6}
                   - call: redcube.agents.a1.grasp:grip
@@ -322,13 +327,19 @@ agents:
                     extension: the cube is lifted clear of the belt before it travels sideways
                     in: {X_0E: X_0E_hat}
                     params: {safe_z: 0.30, near_m: 0.05}
+                  - call: redcube.agents.a1.tracking:around_the_base
+                    label: round the base
+                    extension: long moves go round the base, away from the singular axis
+                    in: {X_0E: X_0E_hat}
+                    params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
                   - call: redcube.agents.a1.control:regulator
                     label: regulator R
                     extension: the seed leaves R open; it limits the tip to 1 cm per step and returns the identity within a tolerance
-                    in: {error: target}
+                    in: {error: routed}
                     params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.005, tolerance_rad: 0.05, gain: 0.7}
                   - call: redcube.agents.a1.grasp:release
                     label: gripper
+                    in: {direct: direct_next}
                 set: {T_E_dpc: motion, n_d: n_d, w_e: w_e}
               - target: memory
                 blocks:
@@ -479,4 +490,12 @@ agents:
                   - call: redcube.agents.a1.receptor:measure_red_cube
                     label: red cube pose and width from the image
                     in: {image: x_R.image}
+                    params:
+                      width: 640
+                      height: 480
+                      fov_deg: 45
+                      principal_offset_px: [0.5, -0.5]
+                      T_0_C: *T_0_C
+                      belt_height: 0.10
+                      belt_direction: [1, 0, 0]
                 set: {T_CG_c: T_CG, w: w, t_img: t}

@@ -29,23 +29,24 @@ def _yaw(rotation: np.ndarray) -> float:
            "p": "vector[3]", "v": "vector[3]", "t_p": "float", "w_f": "float", "n": "int", "closing": "bool"},
     writes={"p_next": "vector[3]", "v_next": "vector[3]", "t_p_next": "float", "w_next": "float",
             "n_next": "int", "X_0G": "pose", "X_CG_hat": "pose"},
-    params=("gain_v", "gate_m", "lead_s", "max_speed"),
+    params=("gain_v", "gate_m", "stale_s", "lead_s", "max_speed"),
     latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
 )
 def track_cube(
     X_0C: pin.SE3, X_CG: pin.SE3, t_img: float, w: float, t: float, p: np.ndarray, v: np.ndarray,
     t_p: float, w_f: float, n: int, closing: bool, gain_v: float = 0.3, gate_m: float = 0.03,
-    lead_s: float = 0.01, max_speed: float = 0.2,
+    stale_s: float = 0.3, lead_s: float = 0.01, max_speed: float = 0.2,
 ) -> dict[str, object]:
     """Fold a new camera measurement into the cube's track and predict its pose now + lead.
 
     The prediction is given in frame 0 (`X_0G`) and in the camera frame (`X_CG_hat`), the
     latter standing in for the seed's `^C_G T_c` in the object-in-gripper block.
 
-    A measurement is new when its image time is later than the track's. The first one (or
-    one farther than `gate_m` from the prediction, while not closing: another cube) starts a
-    track; later ones correct position and, filtered by `gain_v`, the belt velocity. Once
-    the gripper closes the track is coasted: near the grasp the gripper hides the cube.
+    A measurement is new when its image time is later than the track's. The first one starts
+    a track; one within `gate_m` of the prediction corrects the position and, filtered by
+    `gain_v`, the belt velocity; one farther is another cube (the receptor reports the next
+    one when the gripper hides this one) and is ignored, unless the track has had nothing
+    for `stale_s`. Once the gripper closes the track is coasted.
     """
     X_0G_meas = X_0C * X_CG
     p_next, v_next, t_next, w_next, n_next = np.array(p), np.array(v), t_p, w_f, n
@@ -53,9 +54,10 @@ def track_cube(
         measured = X_0G_meas.translation
         predicted = p + v * (t_img - t_p)
         jump = float(np.linalg.norm(measured - predicted))
-        if n == 0 or (jump > gate_m and not closing):
+        stale = (t_img - t_p) > stale_s
+        if n == 0 or (jump > gate_m and stale and not closing):
             p_next, v_next, t_next, w_next, n_next = measured.copy(), np.zeros(3), t_img, w, 1
-        elif not closing:
+        elif not closing and jump <= gate_m:
             dt = t_img - t_p
             raw_v = (measured - p) / dt if dt > 0 else v
             raw_v[2] = 0.0
@@ -163,3 +165,40 @@ def tracking_regulator(
     arrived = bool(aligned and np.linalg.norm(error.translation) <= tolerance_m
                    and np.linalg.norm(pin.log3(error.rotation)) <= tolerance_rad)
     return {"motion": pin.SE3(pin.exp3(rot), step), "arrived": arrived}
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+@transition_block(
+    reads={"target": "pose", "X_0E": "pose", "direct": "bool"},
+    writes={"routed": "pose", "direct_next": "bool"},
+    params=("max_turn_rad", "r_min", "z_min"),
+    latex=r"{}^{E}T_{r} = \mathrm{around}\left({}^{E}T_{a}\right)",
+)
+def around_the_base(
+    target: pin.SE3, X_0E: pin.SE3, direct: bool, max_turn_rad: float = 0.35, r_min: float = 0.30,
+    z_min: float = 0.25,
+) -> dict[str, object]:
+    """Long moves go round the arm's base on an arc instead of cutting across it.
+
+    A straight line between two far sides of the base passes near its axis, where the arm is
+    singular and inverse kinematics throws the shoulder about. When the target's azimuth
+    about the base differs from the gripper's by more than `max_turn_rad`, the target
+    becomes a point that far round, at a radius of at least `r_min` and a height of at least
+    `z_min`; the orientation is the target's.
+    """
+    X_0D = X_0E * target
+    p, d = X_0E.translation, X_0D.translation
+    phi_p, phi_d = math.atan2(p[1], p[0]), math.atan2(d[1], d[0])
+    turn = _wrap(phi_d - phi_p)
+    if abs(turn) <= max_turn_rad:
+        return {"routed": target, "direct_next": direct}
+    r_p, r_d = math.hypot(p[0], p[1]), math.hypot(d[0], d[1])
+    frac = max_turn_rad / abs(turn)
+    phi = phi_p + math.copysign(max_turn_rad, turn)
+    radius = max(r_min, r_p + (r_d - r_p) * frac)
+    z = max(z_min, p[2], d[2])
+    waypoint = pin.SE3(X_0D.rotation, np.array([radius * math.cos(phi), radius * math.sin(phi), z]))
+    return {"routed": X_0E.actInv(waypoint), "direct_next": False}
