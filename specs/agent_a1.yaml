@@ -428,7 +428,7 @@ agents:
                   - call: redcube.agents.a1.effector:inverse_kinematics_step
                     label: share of the motion, inverse kinematics
                     in: {motion: x_c.T_E_dpc, n_d: x_c.n_d}
-                    params: {iterations: 2, one_step_error: 0.01, damping: 1.0e-9}
+                    params: {iterations: 2, one_step_error: 0.005, damping: 1.0e-9}
                   - call: redcube.agents.a1.effector:joints_to_motors
                     label: joint to motor conversion
                     params: {gear_ratios: *gear_ratios}

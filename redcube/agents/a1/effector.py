@@ -43,7 +43,7 @@ def forward_kinematics(theta: np.ndarray, urdf: str | None = None) -> dict[str, 
           r"\exp\!\left(\tfrac{1}{n_d}\log {}^{E}T_{d',c}\right);\ \Theta_p\right)",
 )
 def inverse_kinematics_step(
-    motion: pin.SE3, n_d: int, theta_p: np.ndarray, iterations: int = 2, one_step_error: float = 0.01,
+    motion: pin.SE3, n_d: int, theta_p: np.ndarray, iterations: int = 2, one_step_error: float = 0.005,
     damping: float = 1e-9, urdf: str | None = None,
 ) -> dict[str, np.ndarray]:
     """Joint positions for this step's share of the relative motion, warm-started from Θ_p.
