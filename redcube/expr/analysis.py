@@ -159,23 +159,32 @@ def value_text(value: Any) -> str:
         return "true" if value else "false"
     if isinstance(value, float) and value.is_integer():
         return str(int(value))
+    if isinstance(value, float):
+        return f"{value:.12g}"  # 0.8 - 1 is -0.19999999999999996, in the same region as -0.2
     return str(value)
 
 
 def describe(env: Mapping[tuple[str, str], Any], atoms: Sequence[Atom]) -> str:
     """An assignment as text, e.g. 'new(x_r) = false, STATUS = BUSY'."""
-    return ", ".join(a.describe(env[a.key]) for a in atoms)
+    return ", ".join(a.describe(env[a.key]) for a in atoms if a.key in env)
 
 
 @dataclass
 class SelectionVerdict:
-    """Result of checking that exactly one of a set of conditions holds in every situation."""
+    """Result of checking that exactly one of a set of conditions holds in every situation.
+
+    A failure is *certain* when it does not depend on the opaque atoms (comparisons between
+    two numeric names): it holds whatever their values, so it holds in a real situation.
+    A certain failure's assignment leaves the opaque atoms out.
+    """
 
     atoms: list[Atom]
     checked: int
     overlap: tuple[dict, list[int]] | None = None  # assignment, indices that hold
     gap: dict | None = None  # assignment where none holds
     too_many: bool = False
+    overlap_certain: bool = False
+    gap_certain: bool = False
 
     @property
     def proven(self) -> bool:
@@ -183,24 +192,44 @@ class SelectionVerdict:
 
     @property
     def uncertain(self) -> bool:
-        """Whether a failure may be an artefact of opaque comparisons."""
-        return any(a.opaque for a in self.atoms)
+        """Whether a failure found may be an artefact of opaque comparisons."""
+        return (self.overlap is not None and not self.overlap_certain) or (
+            self.gap is not None and not self.gap_certain
+        )
 
 
 def check_selection(conditions: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> SelectionVerdict:
-    """Mutual exclusion and exhaustiveness of `conditions`, by enumeration."""
+    """Mutual exclusion and exhaustiveness of `conditions`, by enumeration.
+
+    The plain atoms are enumerated outside, the opaque ones inside, so each failure can be
+    told certain (it holds for every value of the opaque atoms) or not.
+    """
     atoms = atoms_of(conditions, fixed)
     verdict = SelectionVerdict(atoms, 0)
     if count(atoms) > MAX_ASSIGNMENTS:
         verdict.too_many = True
         return verdict
-    for env in assignments(atoms):
-        verdict.checked += 1
-        holding = [i for i, c in enumerate(conditions) if evaluate(c, env)]
-        if len(holding) > 1 and verdict.overlap is None:
-            verdict.overlap = (env, holding)
-        if not holding and verdict.gap is None:
-            verdict.gap = env
+    plain = [a for a in atoms if not a.opaque]
+    opaque = [a for a in atoms if a.opaque]
+    for outer in assignments(plain):
+        always: set[int] | None = None  # conditions holding whatever the opaque atoms are
+        never_any = True
+        for inner in assignments(opaque):
+            env = {**outer, **inner}
+            verdict.checked += 1
+            holding = [i for i, c in enumerate(conditions) if evaluate(c, env)]
+            always = set(holding) if always is None else always & set(holding)
+            never_any = never_any and not holding
+            if len(holding) > 1 and verdict.overlap is None:
+                verdict.overlap = (env, holding)
+            if not holding and verdict.gap is None:
+                verdict.gap = env
+        if always is not None and len(always) > 1 and not verdict.overlap_certain:
+            verdict.overlap = (dict(outer), sorted(always))
+            verdict.overlap_certain = True
+        if never_any and not verdict.gap_certain:
+            verdict.gap = dict(outer)
+            verdict.gap_certain = True
     return verdict
 
 

@@ -65,24 +65,28 @@ def check_subsystem(sub: ir.Subsystem, file: str) -> tuple[list[Diagnostic], lis
 def _selection_failures(sub: ir.Subsystem, verdict: analysis.SelectionVerdict,
                         behaviours: list[ir.Behaviour], where: Location) -> list[Diagnostic]:
     out = []
-    severity = "warning" if verdict.uncertain else "error"
-    prefix = "not provable: " if verdict.uncertain else ""
     maybe = ("; redcube cannot tell whether that situation can occur, since it does not decide "
-             "comparisons between two numeric names by value: check it by hand") if verdict.uncertain else ""
+             "comparisons between two numeric names by value: check it by hand")
     if verdict.overlap is not None:
         env, holding = verdict.overlap
+        certain = verdict.overlap_certain
         both = " and ".join(behaviours[i].name for i in holding)
         loc = behaviours[holding[1]].initial_location or where
         out.append(Diagnostic(
-            loc, f"{prefix}initial conditions of {both} in {sub.name} are not mutually exclusive: "
-                 f"both hold when {analysis.describe(env, verdict.atoms)}", severity,
-            "make the conditions exclude each other, e.g. add the negation of one to the other" + maybe))
+            loc, f"{'' if certain else 'not provable: '}initial conditions of {both} in {sub.name} "
+                 f"are not mutually exclusive: both hold when {analysis.describe(env, verdict.atoms)}",
+            "error" if certain else "warning",
+            "make the conditions exclude each other, e.g. add the negation of one to the other"
+            + ("" if certain else maybe)))
     if verdict.gap is not None:
+        certain = verdict.gap_certain
         out.append(Diagnostic(
-            where, f"{prefix}initial conditions in {sub.name} are not exhaustive: none of "
-                   f"{', '.join(b.name for b in behaviours)} holds when "
-                   f"{analysis.describe(verdict.gap, verdict.atoms)}", severity,
-            "add a behaviour (e.g. Idle) whose initial condition covers that case" + maybe))
+            where, f"{'' if certain else 'not provable: '}initial conditions in {sub.name} are not "
+                   f"exhaustive: none of {', '.join(b.name for b in behaviours)} holds when "
+                   f"{analysis.describe(verdict.gap, verdict.atoms) or 'any situation'}",
+            "error" if certain else "warning",
+            "add a behaviour (e.g. Idle) whose initial condition covers that case"
+            + ("" if certain else maybe)))
     return out
 
 
@@ -107,8 +111,7 @@ def _ending(sub: ir.Subsystem, b: ir.Behaviour, fixed: dict[str, Any], behaviour
     atoms = analysis.atoms_of([b.initial, b.terminal], fixed)
     if analysis.count(atoms) > analysis.MAX_ASSIGNMENTS:
         return []
-    frozen = [a for a in atoms if (a.key[0] == "var" and a.key[1] in frozen_names)
-              or (a.key[0] == "pair" and set(a.names) <= frozen_names)]
+    frozen = [a for a in atoms if a.key[0] == "var" and a.key[1] in frozen_names]
     for env in analysis.assignments(frozen + [a for a in atoms if a not in frozen]):
         if not analysis.evaluate(b.initial, env):
             continue

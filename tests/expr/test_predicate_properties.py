@@ -303,7 +303,11 @@ PAIRS = st.builds(
 @settings(max_examples=150, deadline=None)
 @given(
     st.lists(
-        st.one_of(PAIRS, st.builds(lambda x, y: f"{x} and {y}", PAIRS, PAIRS)),
+        st.one_of(
+            PAIRS,
+            st.builds(lambda x, y: f"{x} and {y}", PAIRS, PAIRS),
+            st.builds(lambda x, b: f"({x}) or {b}", PAIRS, st.sampled_from(["a", "not a"])),
+        ),
         min_size=1,
         max_size=3,
     )
@@ -312,12 +316,15 @@ def test_a_proof_over_numeric_pairs_is_sound(texts: list[str]) -> None:
     compiled = [_compile(t) for t in texts]
     verdict = analysis.check_selection([n for n, _ in compiled])
     worlds = [
-        World(False, False, "FREE", n, m, 0.0, 0, "RED", 0, False, False, False)
+        World(a, False, "FREE", n, m, 0.0, 0, "RED", 0, False, False, False)
+        for a in (False, True)
         for n in range(-2, 5)
         for m in range(-2, 5)
     ]
     counts = [sum(p(w.ctx()) for _, p in compiled) for w in worlds]
     if verdict.proven:
         assert all(c == 1 for c in counts), texts
-    elif not verdict.uncertain:  # a definite failure is a real one
-        assert not all(c == 1 for c in counts), texts
+    if verdict.overlap_certain:  # a certain failure happens in a real situation
+        assert any(c > 1 for c in counts), texts
+    if verdict.gap_certain:
+        assert any(c == 0 for c in counts), texts

@@ -246,3 +246,20 @@ def test_too_many_atoms_are_not_enumerated() -> None:
     node = bind(parse_predicate(" or ".join(f"b{i}" for i in range(20))), scope)
     assert analysis.check_selection([node]).too_many
     assert analysis.satisfiable(node) is None
+
+
+def test_a_failure_that_does_not_depend_on_a_numeric_pair_is_certain() -> None:
+    v = _verdict("STATUS == FREE", "STATUS == BUSY or w > 0.8", "STATUS == BUSY and w <= x_r.w")
+    assert v.overlap_certain and v.overlap is not None
+    env, holding = v.overlap
+    assert holding == [0, 1]
+    assert analysis.describe(env, v.atoms) == "STATUS = FREE, w = 1.8"
+    assert v.gap is None and not v.uncertain
+
+
+def test_a_failure_that_depends_on_a_numeric_pair_is_not_certain() -> None:
+    v = _verdict("ok and steps < n_d", "not ok")
+    assert v.gap is not None and not v.gap_certain
+    assert analysis.describe(v.gap, v.atoms) == "n_d < steps, ok = true"
+    sure = _verdict("ok and steps < n_d", "ok and steps >= n_d")
+    assert sure.gap_certain and analysis.describe(sure.gap, sure.atoms) == "ok = false"
