@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+import tracemalloc
 from pathlib import Path
 
 import pytest
@@ -90,10 +91,17 @@ def test_all_bad_specs_at_once_list_every_error() -> None:
     assert output.count(": invalid (") == len(BAD_FILES)
 
 
-def test_alias_bomb_is_refused_quickly() -> None:
+def test_alias_bomb_is_refused_quickly_in_bounded_memory() -> None:
+    tracemalloc.start()
     start = time.perf_counter()
-    result = check_spec(BAD / "alias_bomb.yaml")
-    assert time.perf_counter() - start < 2.0
+    try:
+        result = check_spec(BAD / "alias_bomb.yaml")
+        elapsed = time.perf_counter() - start
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert elapsed < 2.0
+    assert peak < 5 * 1024 * 1024  # it would expand to 490 million nodes
     assert "alias bomb" in result.diagnostics[0].message
 
 
