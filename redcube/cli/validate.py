@@ -25,17 +25,24 @@ def validate(
         n_err, n_warn = len(result.errors), len(result.warnings)
         if not result.ok:
             code = EXIT_INVALID
-            out.print(f"{path}: invalid ({_count(n_err, 'error')}, {_count(n_warn, 'warning')})",
-                      markup=False)
+            out.print(
+                f"{path}: invalid ({_count(n_err, 'error')}, {_count(n_warn, 'warning')})",
+                markup=False,
+            )
             continue
         system = result.system
         assert system is not None
         subs = system.subsystems()
         behaviours = sum(len(s.behaviours) for s in subs)
-        blocks = sum(len(t.blocks) for s in subs for b in s.behaviours.values()
-                     for t in b.transitions)
-        counts = [_count(len(system.agents), "agent"), _count(len(subs), "subsystem"),
-                  _count(behaviours, "behaviour"), _count(blocks, "block")]
+        blocks = sum(
+            len(t.blocks) for s in subs for b in s.behaviours.values() for t in b.transitions
+        )
+        counts = [
+            _count(len(system.agents), "agent"),
+            _count(len(subs), "subsystem"),
+            _count(behaviours, "behaviour"),
+            _count(blocks, "block"),
+        ]
         if n_warn:
             counts.append(_count(n_warn, "warning"))
         out.print(f"{path}: valid: {', '.join(counts)}", markup=False)

@@ -13,4 +13,15 @@ from redcube.expr.parse import (
     parse_predicate,
 )
 
-__all__ = ["And", "Cmp", "Const", "ExprError", "Name", "New", "Node", "Not", "Or", "parse_predicate"]
+__all__ = [
+    "And",
+    "Cmp",
+    "Const",
+    "ExprError",
+    "Name",
+    "New",
+    "Node",
+    "Not",
+    "Or",
+    "parse_predicate",
+]

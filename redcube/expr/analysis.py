@@ -40,7 +40,8 @@ class Atom:
     def describe(self, value: Any) -> str:
         """`label = value`; for a pair, the order it stands for, e.g. 'x < y'."""
         if self.key[0] == "pair":
-            return f"{self.names[0]} {'<' if value < 0 else '=' if value == 0 else '>'} {self.names[1]}"
+            order = "<" if value < 0 else "=" if value == 0 else ">"
+            return f"{self.names[0]} {order} {self.names[1]}"
         return f"{self.label} = {value_text(value)}"
 
 
@@ -58,7 +59,9 @@ def _walk(node: Node) -> Iterator[Node]:
 
 def _is_opaque(cmp: Cmp) -> bool:
     """Whether `cmp` compares two numeric names (decided by a pair atom, not by values)."""
-    return isinstance(cmp.left, Var) and isinstance(cmp.right, Var) and cmp.left.ref.vtype.is_numeric
+    return (
+        isinstance(cmp.left, Var) and isinstance(cmp.right, Var) and cmp.left.ref.vtype.is_numeric
+    )
 
 
 def _pair(cmp: Cmp) -> tuple[tuple[str, str], bool]:
@@ -84,7 +87,11 @@ def atoms_of(nodes: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> l
                 found.setdefault(key, Atom(key, domain, opaque=True, names=names))
             elif isinstance(n, Cmp):
                 for side, other in ((n.left, n.right), (n.right, n.left)):
-                    if isinstance(side, Var) and side.ref.vtype.is_numeric and isinstance(other, Lit):
+                    if (
+                        isinstance(side, Var)
+                        and side.ref.vtype.is_numeric
+                        and isinstance(other, Lit)
+                    ):
                         thresholds.setdefault(side.ref.dotted, set()).add(float(other.value))
                         numeric[side.ref.dotted] = side.ref.vtype.kind == "int"
             elif isinstance(n, Var) and not n.ref.vtype.is_numeric:
@@ -198,7 +205,9 @@ class SelectionVerdict:
         )
 
 
-def check_selection(conditions: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> SelectionVerdict:
+def check_selection(
+    conditions: Sequence[Node], fixed: Mapping[str, Any] | None = None
+) -> SelectionVerdict:
     """Mutual exclusion and exhaustiveness of `conditions`, by enumeration.
 
     The plain atoms are enumerated outside, the opaque ones inside, so each failure can be

@@ -66,11 +66,17 @@ class Scope:
         """The Ref for `name` (or `name.fld`); ExprError with a suggestion otherwise."""
         if fld is not None:
             if name not in self.inputs:
-                raise ExprError(f"'{name}' is not an input buffer", col, hint=self._close(name, list(self.inputs)))
+                raise ExprError(
+                    f"'{name}' is not an input buffer",
+                    col,
+                    hint=self._close(name, list(self.inputs)),
+                )
             fields = self.inputs[name]
             if fld not in fields:
                 raise ExprError(
-                    f"input buffer '{name}' has no field '{fld}'", col, hint=self._close(fld, list(fields))
+                    f"input buffer '{name}' has no field '{fld}'",
+                    col,
+                    hint=self._close(fld, list(fields)),
                 )
             return Ref("input", name, fld, fields[fld])
         if name in self.locals:
@@ -81,7 +87,9 @@ class Scope:
             return Ref("builtin", name, None, self.builtins[name])
         if name in self.inputs:
             raise ExprError(
-                f"'{name}' is an input buffer, not a value", col, hint=f"use new({name}) or {name}.FIELD"
+                f"'{name}' is an input buffer, not a value",
+                col,
+                hint=f"use new({name}) or {name}.FIELD",
             )
         raise ExprError(f"unknown name '{name}'", col, hint=self._close(name, self.names()))
 
@@ -117,22 +125,32 @@ def _bind(node: Node, scope: Scope, expect: ValueType | None) -> tuple[Node, Val
     if isinstance(node, Const):
         return _const(node, expect)
     if isinstance(node, Name):
-        if node.field is None and node.name not in scope.names() and node.name in scope.enum_values():
+        if (
+            node.field is None
+            and node.name not in scope.names()
+            and node.name in scope.enum_values()
+        ):
             if expect is None or expect.kind != "enum":
                 raise ExprError(f"enum value '{node.name}' must be compared with an enum", node.col)
             if node.name not in expect.values:
                 raise ExprError(
-                    f"'{node.name}' is not a value of {expect}", node.col,
+                    f"'{node.name}' is not a value of {expect}",
+                    node.col,
                     hint=f"its values: {', '.join(expect.values)}",
                 )
             return Lit(node.col, node.name, expect), expect
         try:
             ref = scope.resolve(node.name, node.field, node.col)
         except ExprError as exc:
-            if node.field is None and expect is not None and expect.kind == "enum" \
-                    and exc.message.startswith("unknown name"):
+            if (
+                node.field is None
+                and expect is not None
+                and expect.kind == "enum"
+                and exc.message.startswith("unknown name")
+            ):
                 raise ExprError(
-                    f"'{node.name}' is not a value of {expect}", node.col,
+                    f"'{node.name}' is not a value of {expect}",
+                    node.col,
                     hint=Scope._close(node.name, list(expect.values))
                     or f"its values: {', '.join(expect.values)}",
                 ) from None
@@ -176,8 +194,11 @@ def _const(node: Const, expect: ValueType | None) -> tuple[Node, ValueType]:
     if expect is not None and expect.kind == "enum" and value in expect.values:
         return Lit(node.col, value, expect), expect
     if expect is not None and expect.kind == "enum":
-        raise ExprError(f"{value!r} is not a value of {expect}", node.col,
-                        hint=f"its values: {', '.join(expect.values)}")
+        raise ExprError(
+            f"{value!r} is not a value of {expect}",
+            node.col,
+            hint=f"its values: {', '.join(expect.values)}",
+        )
     raise ExprError(f"string {value!r} can be compared only with an enum", node.col)
 
 
@@ -191,7 +212,9 @@ def _cmp(node: Cmp, scope: Scope) -> Node:
     if ltype.kind != rtype.kind or ltype.kind in ("pose", "vector", "image", "any"):
         raise ExprError(f"cannot compare {ltype} with {rtype}", node.col)
     if node.op not in ("==", "!="):
-        raise ExprError(f"'{node.op}' needs numbers; {ltype} values compare only with == and !=", node.col)
+        raise ExprError(
+            f"'{node.op}' needs numbers; {ltype} values compare only with == and !=", node.col
+        )
     if ltype.kind == "enum" and set(ltype.values) != set(rtype.values):
         raise ExprError(f"cannot compare {ltype} with {rtype}", node.col)
     return Cmp(node.col, node.op, left, right)

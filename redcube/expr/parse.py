@@ -94,9 +94,11 @@ def parse_predicate(text: str) -> Node:
     except SyntaxError as exc:
         lead = len(text) - len(text.lstrip())
         if not exc.offset:  # Python places input that ends too early at offset 0
-            raise ExprError("syntax error in condition: it ends too early", lead + len(text.strip()),
-                            hint="something is missing at the end, e.g. the right side of a comparison"
-                            ) from None
+            raise ExprError(
+                "syntax error in condition: it ends too early",
+                lead + len(text.strip()),
+                hint="something is missing at the end, e.g. the right side of a comparison",
+            ) from None
         raise ExprError(f"syntax error in condition: {exc.msg}", exc.offset - 1 + lead) from None
     except (ValueError, MemoryError, RecursionError):
         raise ExprError("condition cannot be parsed", 0) from None
@@ -169,7 +171,9 @@ def _convert(node: ast.AST, cols: _Cols) -> Node:
     raise ExprError(_describe(node) + " is not allowed in a condition", col, hint=_ALLOWED)
 
 
-_ALLOWED = "allowed: not, and, or, parentheses, == != < <= > >=, names, buffer.field, numbers, new(buffer)"
+_ALLOWED = (
+    "allowed: not, and, or, parentheses, == != < <= > >=, names, buffer.field, numbers, new(buffer)"
+)
 
 
 def _compare(node: ast.Compare, col: int, cols: _Cols) -> Node:
@@ -185,7 +189,9 @@ def _compare(node: ast.Compare, col: int, cols: _Cols) -> Node:
 
 def _call(node: ast.Call, col: int) -> Node:
     if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
-        what = f"'{node.func.id}()'" if isinstance(node.func, ast.Name) else "a method or expression"
+        what = (
+            f"'{node.func.id}()'" if isinstance(node.func, ast.Name) else "a method or expression"
+        )
         raise ExprError(
             f"calling {what} is not allowed: the only predicate function is new(buffer)",
             col,

@@ -41,7 +41,9 @@ class Builder:
         self.doc = doc
         self.diagnostics: list[Diagnostic] = []
         self.broken: set[tuple[str, str]] = set()  # (subsystem, buffer) already reported
-        self.spec_dir = Path(doc.file).resolve().parent if doc.file and not doc.file.startswith("<") else None
+        self.spec_dir = (
+            Path(doc.file).resolve().parent if doc.file and not doc.file.startswith("<") else None
+        )
 
     # -- reporting ---------------------------------------------------------------------
     def error(self, path: P, message: str, hint: str | None = None, *, key: bool = False) -> None:
@@ -57,7 +59,9 @@ class Builder:
         return Location(base.file, base.line, base.col + quoted + col)
 
     def expr_error(self, path: P, exc: ExprError) -> None:
-        self.diagnostics.append(Diagnostic(self.expr_location(path, exc.col), exc.message, hint=exc.hint))
+        self.diagnostics.append(
+            Diagnostic(self.expr_location(path, exc.col), exc.message, hint=exc.hint)
+        )
 
     # -- whole system ------------------------------------------------------------------
     def build(self) -> ir.System:
@@ -67,8 +71,11 @@ class Builder:
         for agent_name, agent in self.model.agents.items():
             for sub_name, sub in agent.subsystems.items():
                 if sub_name in raw or sub_name in devices:
-                    self.error(("agents", agent_name, "subsystems", sub_name),
-                               f"name '{sub_name}' is used twice", key=True)
+                    self.error(
+                        ("agents", agent_name, "subsystems", sub_name),
+                        f"name '{sub_name}' is used twice",
+                        key=True,
+                    )
                     continue
                 raw[sub_name] = (agent_name, sub)
                 periods[sub_name] = sub.period_ms
@@ -78,7 +85,9 @@ class Builder:
         agents = {}
         for agent_name, agent in self.model.agents.items():
             self.check_agent_kinds(agent_name)
-            subs = {n: self.subsystem(agent_name, n, s) for n, (a, s) in raw.items() if a == agent_name}
+            subs = {
+                n: self.subsystem(agent_name, n, s) for n, (a, s) in raw.items() if a == agent_name
+            }
             agents[agent_name] = ir.Agent(agent_name, subs, agent.meaning)
         base = math.gcd(*periods.values()) if periods else 1
         return ir.System(
@@ -97,13 +106,19 @@ class Builder:
         controls = [n for n, s in subs.items() if s.kind == "control"]
         path: P = ("agents", agent_name, "subsystems")
         if not controls:
-            self.error(path, f"agent '{agent_name}' has no control subsystem", key=True,
-                       hint="an agent has exactly one subsystem of kind 'control'")
+            self.error(
+                path,
+                f"agent '{agent_name}' has no control subsystem",
+                key=True,
+                hint="an agent has exactly one subsystem of kind 'control'",
+            )
         for extra in controls[1:]:
-            self.error(path + (extra, "kind"),
-                       f"agent '{agent_name}' must have exactly one control subsystem; "
-                       f"'{extra}' is a second one (after '{controls[0]}')",
-                       hint="split it into another agent, or make it a virtual effector or receptor")
+            self.error(
+                path + (extra, "kind"),
+                f"agent '{agent_name}' must have exactly one control subsystem; "
+                f"'{extra}' is a second one (after '{controls[0]}')",
+                hint="split it into another agent, or make it a virtual effector or receptor",
+            )
 
     def plant(self) -> ir.Plant | None:
         plant = self.model.plant
@@ -114,8 +129,11 @@ class Builder:
             base = self.spec_dir or Path.cwd()
             path = (base / plant.scenario).resolve()
             if not path.is_file():
-                self.error(("plant", "scenario"), f"scenario file '{plant.scenario}' not found",
-                           hint=f"looked for {path}")
+                self.error(
+                    ("plant", "scenario"),
+                    f"scenario file '{plant.scenario}' not found",
+                    hint=f"looked for {path}",
+                )
             scenario = str(path)
         return ir.Plant(plant.model, scenario, dict(plant.params))
 
@@ -124,15 +142,23 @@ class Builder:
         for name, a in self.model.assumptions.items():
             for i, sub in enumerate(a.travel_per_step):
                 if sub not in self.periods:
-                    self.error(("assumptions", name, "travel_per_step", i), f"unknown subsystem '{sub}'",
-                               hint=did_you_mean(sub, self.periods))
+                    self.error(
+                        ("assumptions", name, "travel_per_step", i),
+                        f"unknown subsystem '{sub}'",
+                        hint=did_you_mean(sub, self.periods),
+                    )
             out[name] = ir.Assumption(name, a.value, a.unit, a.meaning, tuple(a.travel_per_step))
         return out
 
     # -- fields and devices ------------------------------------------------------------
     def vtype(self, fm: FieldModel) -> ValueType:
-        return ValueType(fm.type, unit=fm.unit, size=fm.size, values=tuple(fm.values or ()),
-                         shape=tuple(fm.shape) if fm.shape else None)
+        return ValueType(
+            fm.type,
+            unit=fm.unit,
+            size=fm.size,
+            values=tuple(fm.values or ()),
+            shape=tuple(fm.shape) if fm.shape else None,
+        )
 
     def field(self, name: str, fm: FieldModel, path: P, *, memory: bool = False) -> ir.Field:
         vtype = self.vtype(fm)
@@ -144,8 +170,16 @@ class Builder:
         derived = None
         if isinstance(fm.init, dict) and isinstance(fm.init.get("period_ratio"), list):
             derived = " / ".join(f"{n} step" for n in fm.init["period_ratio"])
-        return ir.Field(name, vtype, init, fm.symbol, fm.meaning, fm.extension,
-                        self.doc.locate(path, key=True), derived)
+        return ir.Field(
+            name,
+            vtype,
+            init,
+            fm.symbol,
+            fm.meaning,
+            fm.extension,
+            self.doc.locate(path, key=True),
+            derived,
+        )
 
     def initial_value(self, vtype: ValueType, data: Any, path: P) -> Any:
         if isinstance(data, dict) and set(data) == {"period_ratio"}:
@@ -162,19 +196,26 @@ class Builder:
         if vtype.kind != "int":
             self.error(path, "period_ratio gives an integer; the field must be int")
             return default_value(vtype)
-        if not (isinstance(names, list) and len(names) == 2 and all(isinstance(n, str) for n in names)):
+        if not (
+            isinstance(names, list) and len(names) == 2 and all(isinstance(n, str) for n in names)
+        ):
             self.error(path, "period_ratio takes two subsystem names: [slower, faster]")
             return 0
         periods = {}
         for i, n in enumerate(names):
             if n not in self.periods:
-                self.error(path + (i,), f"unknown subsystem '{n}'", hint=did_you_mean(n, self.periods))
+                self.error(
+                    path + (i,), f"unknown subsystem '{n}'", hint=did_you_mean(n, self.periods)
+                )
                 return 0
             periods[n] = self.periods[n]
         a, b = periods[names[0]], periods[names[1]]
         if a % b:
-            self.error(path, f"{names[0]}'s step ({a} ms) / {names[1]}'s step ({b} ms) is not a whole number",
-                       hint="choose time steps whose ratio is an integer")
+            self.error(
+                path,
+                f"{names[0]}'s step ({a} ms) / {names[1]}'s step ({b} ms) is not a whole number",
+                hint="choose time steps whose ratio is an integer",
+            )
             return 0
         return a // b
 
@@ -183,30 +224,71 @@ class Builder:
         inputs = {f: self.field(f, fm, path + ("inputs", f)) for f, fm in d.inputs.items()}
         outputs = {f: self.field(f, fm, path + ("outputs", f)) for f, fm in d.outputs.items()}
         if d.kind == "real_receptor" and inputs:
-            self.error(path + ("inputs",), "a real receptor takes no inputs; it only gives what it senses")
-        return ir.Device(name, d.kind, d.period_ms, inputs, outputs, dict(d.params), d.symbol, d.meaning,
-                         self.doc.locate(path, key=True))
+            self.error(
+                path + ("inputs",), "a real receptor takes no inputs; it only gives what it senses"
+            )
+        return ir.Device(
+            name,
+            d.kind,
+            d.period_ms,
+            inputs,
+            outputs,
+            dict(d.params),
+            d.symbol,
+            d.meaning,
+            self.doc.locate(path, key=True),
+        )
 
     # -- subsystems and buffers --------------------------------------------------------
     def subsystem(self, agent: str, name: str, s: SubsystemModel) -> ir.Subsystem:
         path: P = ("agents", agent, "subsystems", name)
-        memory = {f: self.field(f, fm, path + ("memory", f), memory=True) for f, fm in s.memory.items()}
+        memory = {
+            f: self.field(f, fm, path + ("memory", f), memory=True) for f, fm in s.memory.items()
+        }
         inputs = {b: self.buffer(agent, name, b, "in", path + ("inputs", b)) for b in s.inputs}
         outputs = {b: self.buffer(agent, name, b, "out", path + ("outputs", b)) for b in s.outputs}
         inputs = {k: v for k, v in inputs.items() if v is not None}
         outputs = {k: v for k, v in outputs.items() if v is not None}
         clash = set(memory) & (set(inputs) | set(outputs))
         for c in sorted(clash):
-            self.error(path + ("memory", c), f"'{c}' names both a memory field and a buffer", key=True)
-        shell = ir.Subsystem(name, agent, s.kind, s.period_ms, memory, inputs, outputs, {},
-                             s.symbol, s.meaning, s.period_reason, self.doc.locate(path, key=True))
+            self.error(
+                path + ("memory", c), f"'{c}' names both a memory field and a buffer", key=True
+            )
+        shell = ir.Subsystem(
+            name,
+            agent,
+            s.kind,
+            s.period_ms,
+            memory,
+            inputs,
+            outputs,
+            {},
+            s.symbol,
+            s.meaning,
+            s.period_reason,
+            self.doc.locate(path, key=True),
+        )
         behaviours = {}
         for bname, bm in s.behaviours.items():
-            behaviour = BehaviourBuilder(self, shell, bname, bm, path + ("behaviours", bname)).build()
+            behaviour = BehaviourBuilder(
+                self, shell, bname, bm, path + ("behaviours", bname)
+            ).build()
             if behaviour is not None:
                 behaviours[bname] = behaviour
-        return ir.Subsystem(name, agent, s.kind, s.period_ms, memory, inputs, outputs, behaviours,
-                            s.symbol, s.meaning, s.period_reason, shell.location)
+        return ir.Subsystem(
+            name,
+            agent,
+            s.kind,
+            s.period_ms,
+            memory,
+            inputs,
+            outputs,
+            behaviours,
+            s.symbol,
+            s.meaning,
+            s.period_reason,
+            shell.location,
+        )
 
     def buffer(self, agent: str, sub: str, name: str, direction: str, path: P) -> ir.Buffer | None:
         s = self.raw[sub][1]
@@ -224,8 +306,11 @@ class Builder:
                 self.broken.add((sub, name))  # reported once, by the input buffer at the other end
                 return None
             if peer_fields == "undeclared":
-                self.error(path, f"buffer '{name}' declares no fields and neither does its peer '{peer_text}'",
-                           hint="declare 'fields' on one side of the connection")
+                self.error(
+                    path,
+                    f"buffer '{name}' declares no fields and neither does its peer '{peer_text}'",
+                    hint="declare 'fields' on one side of the connection",
+                )
                 self.broken.add((sub, name))
                 return None
             fields = peer_fields
@@ -234,23 +319,44 @@ class Builder:
             if isinstance(peer_fields, dict) and (direction == "in" or "." not in peer_text):
                 # Both ends declare fields: compare them once, at the input buffer.
                 self.compare_fields(own, peer_fields, peer_text, path)
-        return ir.Buffer(name, direction, peer, peer_buffer or None, fields, bm.symbol, bm.meaning,
-                         bm.extension, self.doc.locate(path, key=True))
+        return ir.Buffer(
+            name,
+            direction,
+            peer,
+            peer_buffer or None,
+            fields,
+            bm.symbol,
+            bm.meaning,
+            bm.extension,
+            self.doc.locate(path, key=True),
+        )
 
-    def compare_fields(self, own: Mapping[str, ir.Field], peer: Mapping[str, ir.Field], peer_text: str,
-                       path: P) -> None:
+    def compare_fields(
+        self, own: Mapping[str, ir.Field], peer: Mapping[str, ir.Field], peer_text: str, path: P
+    ) -> None:
         for f in sorted(set(own) | set(peer)):
             if f not in peer:
-                self.error(path + ("fields", f), f"field '{f}' is not in the peer '{peer_text}'", key=True,
-                           hint=did_you_mean(f, peer) or f"'{peer_text}' has: {', '.join(peer) or 'no fields'}")
+                self.error(
+                    path + ("fields", f),
+                    f"field '{f}' is not in the peer '{peer_text}'",
+                    key=True,
+                    hint=did_you_mean(f, peer)
+                    or f"'{peer_text}' has: {', '.join(peer) or 'no fields'}",
+                )
             elif f not in own:
-                self.error(path + ("fields",), f"field '{f}' of the peer '{peer_text}' is missing here")
+                self.error(
+                    path + ("fields",), f"field '{f}' of the peer '{peer_text}' is missing here"
+                )
             elif own[f].vtype != peer[f].vtype:
-                self.error(path + ("fields", f),
-                           f"field '{f}' is {own[f].vtype} here but {peer[f].vtype} in '{peer_text}'", key=True)
+                self.error(
+                    path + ("fields", f),
+                    f"field '{f}' is {own[f].vtype} here but {peer[f].vtype} in '{peer_text}'",
+                    key=True,
+                )
 
-    def peer_fields(self, agent: str, sub: str, name: str, direction: str, peer_text: str, path: P
-                    ) -> dict[str, ir.Field] | str | None:
+    def peer_fields(
+        self, agent: str, sub: str, name: str, direction: str, peer_text: str, path: P
+    ) -> dict[str, ir.Field] | str | None:
         """The peer's declared fields ('undeclared' when it has none); None after an error."""
         kind = self.raw[sub][1].kind
         if "." not in peer_text:
@@ -258,8 +364,11 @@ class Builder:
         peer, _, peer_buffer = peer_text.partition(".")
         if peer not in self.raw or self.raw[peer][0] != agent:
             where = "in this agent" if peer in self.raw else ""
-            self.error(path, f"unknown subsystem '{peer}' {where}".strip(),
-                       hint=did_you_mean(peer, [n for n, (a, _) in self.raw.items() if a == agent]))
+            self.error(
+                path,
+                f"unknown subsystem '{peer}' {where}".strip(),
+                hint=did_you_mean(peer, [n for n, (a, _) in self.raw.items() if a == agent]),
+            )
             return None
         if peer == sub:
             self.error(path, "a buffer cannot connect a subsystem to itself")
@@ -267,30 +376,49 @@ class Builder:
         peer_model = self.raw[peer][1]
         if kind != "control" and peer_model.kind != "control":
             inputs = peer_model.inputs
-            reported_there = direction == "out" and peer_buffer in inputs \
+            reported_there = (
+                direction == "out"
+                and peer_buffer in inputs
                 and inputs[peer_buffer].from_ == f"{sub}.{name}"
+            )
             if not reported_there:  # else the input buffer at the other end reports it, once
-                self.error(path, "virtual effectors and receptors exchange data only with their "
-                           "control subsystem")
+                self.error(
+                    path,
+                    "virtual effectors and receptors exchange data only with their "
+                    "control subsystem",
+                )
             return None
         others = peer_model.outputs if direction == "in" else peer_model.inputs
         side = "output" if direction == "in" else "input"
         if peer_buffer not in others:
-            self.error(path, f"'{peer}' has no {side} buffer '{peer_buffer}'", hint=did_you_mean(peer_buffer, others))
+            self.error(
+                path,
+                f"'{peer}' has no {side} buffer '{peer_buffer}'",
+                hint=did_you_mean(peer_buffer, others),
+            )
             return None
         back = others[peer_buffer]
         back_text = back.to if direction == "in" else back.from_
         if back_text != f"{sub}.{name}" and not self.names_buffer(agent, back_text, direction):
             return None  # the peer's own reference is wrong; it is reported there
         if back_text != f"{sub}.{name}":
-            self.error(path, f"'{peer_text}' is connected to '{back_text}', not to '{sub}.{name}'",
-                       hint=f"a buffer has one peer: set its '{'to' if direction == 'in' else 'from'}' to "
-                            f"{sub}.{name}, or give '{peer}' another buffer for '{sub}.{name}'")
+            self.error(
+                path,
+                f"'{peer_text}' is connected to '{back_text}', not to '{sub}.{name}'",
+                hint=f"a buffer has one peer: set its '{'to' if direction == 'in' else 'from'}' to "
+                f"{sub}.{name}, or give '{peer}' another buffer for '{sub}.{name}'",
+            )
             return None
         if back.fields is None:
             return "undeclared"
-        peer_path: P = ("agents", agent, "subsystems", peer, "outputs" if direction == "in" else "inputs",
-                        peer_buffer)
+        peer_path: P = (
+            "agents",
+            agent,
+            "subsystems",
+            peer,
+            "outputs" if direction == "in" else "inputs",
+            peer_buffer,
+        )
         return {f: self.field(f, fm, peer_path + ("fields", f)) for f, fm in back.fields.items()}
 
     def names_buffer(self, agent: str, text: str, direction: str) -> bool:
@@ -304,22 +432,31 @@ class Builder:
         s = self.raw[peer][1]
         return buf in (s.inputs if direction == "in" else s.outputs)
 
-    def device_peer(self, sub: str, kind: str, direction: str, device: str, path: P
-                    ) -> dict[str, ir.Field] | None:
+    def device_peer(
+        self, sub: str, kind: str, direction: str, device: str, path: P
+    ) -> dict[str, ir.Field] | None:
         if device not in self.devices:
-            self.error(path, f"unknown peer '{device}'",
-                       hint=did_you_mean(device, list(self.devices) + list(self.raw))
-                       or "a peer is SUBSYSTEM.BUFFER or a device name")
+            self.error(
+                path,
+                f"unknown peer '{device}'",
+                hint=did_you_mean(device, list(self.devices) + list(self.raw))
+                or "a peer is SUBSYSTEM.BUFFER or a device name",
+            )
             return None
         d = self.devices[device]
         wanted = {"real_effector": "virtual_effector", "real_receptor": "virtual_receptor"}[d.kind]
         if kind != wanted:
-            self.error(path, f"{d.kind.replace('_', ' ')} '{device}' can be reached only by a "
-                             f"{wanted.replace('_', ' ')}, not by a {kind.replace('_', ' ')}")
+            self.error(
+                path,
+                f"{d.kind.replace('_', ' ')} '{device}' can be reached only by a "
+                f"{wanted.replace('_', ' ')}, not by a {kind.replace('_', ' ')}",
+            )
             return None
         fields = d.outputs if direction == "in" else d.inputs
         if not fields:
-            self.error(path, f"device '{device}' has no {'outputs' if direction == 'in' else 'inputs'}")
+            self.error(
+                path, f"device '{device}' has no {'outputs' if direction == 'in' else 'inputs'}"
+            )
             return None
         return dict(fields)
 
@@ -356,7 +493,9 @@ def default_value(vtype: ValueType) -> Any:
 class BehaviourBuilder:
     """Builds one behaviour: its conditions and its transition functions' data flow."""
 
-    def __init__(self, b: Builder, sub: ir.Subsystem, name: str, model: BehaviourModel, path: P) -> None:
+    def __init__(
+        self, b: Builder, sub: ir.Subsystem, name: str, model: BehaviourModel, path: P
+    ) -> None:
         self.b, self.sub, self.name, self.model, self.path = b, sub, name, model, path
         self.locals: dict[str, ValueType] = {}
         self.local_origin: dict[str, str] = {}
@@ -367,7 +506,10 @@ class BehaviourBuilder:
     def scope(self) -> Scope:
         return Scope(
             memory={n: f.vtype for n, f in self.sub.memory.items()},
-            inputs={n: {f: fld.vtype for f, fld in buf.fields.items()} for n, buf in self.sub.inputs.items()},
+            inputs={
+                n: {f: fld.vtype for f, fld in buf.fields.items()}
+                for n, buf in self.sub.inputs.items()
+            },
             locals=dict(self.locals),
         )
 
@@ -403,9 +545,17 @@ class BehaviourBuilder:
             return None
         text = lambda v: ("true" if v else "false") if isinstance(v, bool) else v  # noqa: E731
         return ir.Behaviour(
-            self.name, initial, terminal_scope_ok, text(m.initial), text(m.terminal), tuple(transitions),
-            m.meaning, m.extension, self.b.doc.locate(self.path, key=True),
-            self.b.doc.locate(self.path + ("initial",)), self.b.doc.locate(self.path + ("terminal",)),
+            self.name,
+            initial,
+            terminal_scope_ok,
+            text(m.initial),
+            text(m.terminal),
+            tuple(transitions),
+            m.meaning,
+            m.extension,
+            self.b.doc.locate(self.path, key=True),
+            self.b.doc.locate(self.path + ("initial",)),
+            self.b.doc.locate(self.path + ("terminal",)),
         )
 
     def target_fields(self, target: str, path: P) -> Mapping[str, ir.Field] | None:
@@ -415,14 +565,20 @@ class BehaviourBuilder:
             return self.sub.outputs[target].fields
         if (self.sub.name, target) in self.b.broken:
             return None  # the buffer's own error is reported
-        self.b.error(path, f"unknown target '{target}': expected 'memory' or an output buffer",
-                     hint=did_you_mean(target, ["memory", *self.sub.outputs]))
+        self.b.error(
+            path,
+            f"unknown target '{target}': expected 'memory' or an output buffer",
+            hint=did_you_mean(target, ["memory", *self.sub.outputs]),
+        )
         return None
 
     def transition(self, tm: TransitionModel, path: P, targets: set[str]) -> ir.Transition | None:
         fields = self.target_fields(tm.target, path + ("target",))
         if tm.target in targets and tm.target != "memory":
-            self.b.error(path + ("target",), f"'{tm.target}' already has a transition function in this behaviour")
+            self.b.error(
+                path + ("target",),
+                f"'{tm.target}' already has a transition function in this behaviour",
+            )
             self.ok = False
         targets.add(tm.target)
         blocks = [self.block(bm, path + ("blocks", i)) for i, bm in enumerate(tm.blocks)]
@@ -436,19 +592,37 @@ class BehaviourBuilder:
         if any(bl is None for bl in blocks) or assigns is None:
             self.ok = False
             return None
-        when_text = None if tm.when is None else (("true" if tm.when else "false")
-                                                   if isinstance(tm.when, bool) else tm.when)
-        return ir.Transition(tm.target, tuple(blocks), assigns, when, when_text,  # type: ignore[arg-type]
-                             tm.label, tm.extension, self.b.doc.locate(path))
+        when_text = (
+            None
+            if tm.when is None
+            else (("true" if tm.when else "false") if isinstance(tm.when, bool) else tm.when)
+        )
+        return ir.Transition(
+            tm.target,
+            tuple(blocks),
+            assigns,
+            when,
+            when_text,  # type: ignore[arg-type]
+            tm.label,
+            tm.extension,
+            self.b.doc.locate(path),
+        )
 
-    def assigns(self, tm: TransitionModel, fields: Mapping[str, ir.Field], path: P) -> dict[str, ir.Source] | None:
+    def assigns(
+        self, tm: TransitionModel, fields: Mapping[str, ir.Field], path: P
+    ) -> dict[str, ir.Source] | None:
         out: dict[str, ir.Source] = {}
         ok = True
         for fname, source in tm.set.items():
             spath = path + ("set", fname)
             if fname not in fields:
-                self.b.error(spath, f"'{tm.target}' has no field '{fname}'", key=True,
-                             hint=did_you_mean(fname, fields) or f"its fields: {', '.join(fields) or 'none'}")
+                self.b.error(
+                    spath,
+                    f"'{tm.target}' has no field '{fname}'",
+                    key=True,
+                    hint=did_you_mean(fname, fields)
+                    or f"its fields: {', '.join(fields) or 'none'}",
+                )
                 ok = False
                 continue
             ftype = fields[fname].vtype
@@ -469,8 +643,11 @@ class BehaviourBuilder:
         if tm.target != "memory":
             missing = [f for f in fields if f not in tm.set]
             if missing:
-                self.b.error(path + ("set",), f"transition to '{tm.target}' does not set {', '.join(missing)}",
-                             hint="an output buffer is sent whole: set every field")
+                self.b.error(
+                    path + ("set",),
+                    f"transition to '{tm.target}' does not set {', '.join(missing)}",
+                    hint="an output buffer is sent whole: set every field",
+                )
                 ok = False
         return out if ok else None
 
@@ -511,31 +688,52 @@ class BehaviourBuilder:
             return None
         block_id = bm.id or decl.name
         if block_id in self.block_ids:
-            self.b.error(path, f"block id '{block_id}' is used twice in behaviour '{self.name}'",
-                         hint="give one of them an 'id'")
+            self.b.error(
+                path,
+                f"block id '{block_id}' is used twice in behaviour '{self.name}'",
+                hint="give one of them an 'id'",
+            )
         self.block_ids.add(block_id)
         inputs = self.block_inputs(bm, decl, path)
         params = self.block_params(bm, decl, path)
         outputs = self.block_outputs(bm, decl, path, block_id)
         if inputs is None or params is None or outputs is None:
             return None
-        return ir.BlockUse(block_id, bm.call, fn, decl, inputs, outputs, params, bm.label,
-                           bm.latex or decl.latex, bm.extension, self.b.doc.locate(path))
+        return ir.BlockUse(
+            block_id,
+            bm.call,
+            fn,
+            decl,
+            inputs,
+            outputs,
+            params,
+            bm.label,
+            bm.latex or decl.latex,
+            bm.extension,
+            self.b.doc.locate(path),
+        )
 
     def block_inputs(self, bm: BlockModel, decl: Any, path: P) -> dict[str, Ref] | None:
         wiring = dict(bm.in_ or {})
         ok = True
         for extra in sorted(set(wiring) - set(decl.reads)):
-            self.b.error(path + ("in", extra), f"block '{bm.call}' reads no '{extra}'", key=True,
-                         hint=did_you_mean(extra, decl.reads) or f"it reads: {', '.join(decl.reads)}")
+            self.b.error(
+                path + ("in", extra),
+                f"block '{bm.call}' reads no '{extra}'",
+                key=True,
+                hint=did_you_mean(extra, decl.reads) or f"it reads: {', '.join(decl.reads)}",
+            )
             ok = False
         inputs = {}
         for port, ptype in decl.reads.items():
             if port not in wiring and not self.defined(port):
-                self.b.error(path + ("call",), f"block '{bm.call}' reads '{port}', which nothing defines "
-                             "(no memory field or earlier block result has that name)",
-                             hint=f"wire it: in: {{{port}: NAME}}"
-                             + (f"; {close}" if (close := did_you_mean(port, self.scope().names())) else ""))
+                self.b.error(
+                    path + ("call",),
+                    f"block '{bm.call}' reads '{port}', which nothing defines "
+                    "(no memory field or earlier block result has that name)",
+                    hint=f"wire it: in: {{{port}: NAME}}"
+                    + (f"; {close}" if (close := did_you_mean(port, self.scope().names())) else ""),
+                )
                 ok = False
                 continue
             source = wiring.get(port, port)
@@ -553,9 +751,15 @@ class BehaviourBuilder:
         given = dict(bm.params or {})
         ok = True
         for extra in sorted(set(given) - set(decl.params)):
-            self.b.error(path + ("params", extra), f"block '{bm.call}' has no parameter '{extra}'", key=True,
-                         hint=did_you_mean(extra, decl.params) or (
-                             f"its parameters: {', '.join(decl.params)}" if decl.params else "it takes none"))
+            self.b.error(
+                path + ("params", extra),
+                f"block '{bm.call}' has no parameter '{extra}'",
+                key=True,
+                hint=did_you_mean(extra, decl.params)
+                or (
+                    f"its parameters: {', '.join(decl.params)}" if decl.params else "it takes none"
+                ),
+            )
             ok = False
         for name, default in decl.params.items():
             if name not in given:
@@ -566,22 +770,33 @@ class BehaviourBuilder:
                     given[name] = default
         return given if ok else None
 
-    def block_outputs(self, bm: BlockModel, decl: Any, path: P, block_id: str) -> dict[str, str] | None:
+    def block_outputs(
+        self, bm: BlockModel, decl: Any, path: P, block_id: str
+    ) -> dict[str, str] | None:
         renames = dict(bm.out or {})
         ok = True
         for extra in sorted(set(renames) - set(decl.writes)):
-            self.b.error(path + ("out", extra), f"block '{bm.call}' writes no '{extra}'", key=True,
-                         hint=did_you_mean(extra, decl.writes) or f"it writes: {', '.join(decl.writes)}")
+            self.b.error(
+                path + ("out", extra),
+                f"block '{bm.call}' writes no '{extra}'",
+                key=True,
+                hint=did_you_mean(extra, decl.writes) or f"it writes: {', '.join(decl.writes)}",
+            )
             ok = False
         outputs = {}
         for port, ptype in decl.writes.items():
             local = renames.get(port, port)
             if local in self.locals and not self.incomplete:
-                self.b.error(path + ("out",), f"'{local}' is already produced by block "
-                             f"'{self.local_origin.get(local, '?')}'", hint="rename one output with 'out'")
+                self.b.error(
+                    path + ("out",),
+                    f"'{local}' is already produced by block '{self.local_origin.get(local, '?')}'",
+                    hint="rename one output with 'out'",
+                )
                 ok = False
             if local in self.sub.inputs:
-                self.b.error(path + ("out",), f"block result '{local}' has the name of an input buffer")
+                self.b.error(
+                    path + ("out",), f"block result '{local}' has the name of an input buffer"
+                )
                 ok = False
             self.locals[local] = ptype
             self.local_origin[local] = block_id

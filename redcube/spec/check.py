@@ -20,7 +20,11 @@ from redcube.spec import ir
 
 def constant_memory(sub: ir.Subsystem) -> dict[str, Any]:
     """Finite-domain memory fields that no behaviour writes keep their initial value."""
-    written = set().union(*(b.writes_memory() for b in sub.behaviours.values())) if sub.behaviours else set()
+    written = (
+        set().union(*(b.writes_memory() for b in sub.behaviours.values()))
+        if sub.behaviours
+        else set()
+    )
     return {n: f.init for n, f in sub.memory.items() if n not in written and f.vtype.is_finite}
 
 
@@ -46,14 +50,21 @@ def check_subsystem(sub: ir.Subsystem, file: str) -> tuple[list[Diagnostic], lis
     verdict = analysis.check_selection([b.initial for b in behaviours], fixed)
     names = ", ".join(b.name for b in behaviours)
     if verdict.too_many:
-        diagnostics.append(Diagnostic(where, f"{sub.name}: too many atoms to prove that exactly one initial "
-                                      f"condition holds (over {analysis.MAX_ASSIGNMENTS} assignments)",
-                                      "warning"))
+        diagnostics.append(
+            Diagnostic(
+                where,
+                f"{sub.name}: too many atoms to prove that exactly one initial "
+                f"condition holds (over {analysis.MAX_ASSIGNMENTS} assignments)",
+                "warning",
+            )
+        )
     elif verdict.proven:
         over = ", ".join(a.label for a in verdict.atoms) or "no atoms"
         plural = "s" * (verdict.checked != 1)
-        facts.append(f"{sub.name}: initial conditions of {names} are mutually exclusive and exhaustive "
-                     f"(proven over {verdict.checked} assignment{plural} of {over})")
+        facts.append(
+            f"{sub.name}: initial conditions of {names} are mutually exclusive and exhaustive "
+            f"(proven over {verdict.checked} assignment{plural} of {over})"
+        )
     else:
         diagnostics += _selection_failures(sub, verdict, behaviours, where)
     diagnostics += _reachability(sub, behaviours, fixed)
@@ -62,50 +73,77 @@ def check_subsystem(sub: ir.Subsystem, file: str) -> tuple[list[Diagnostic], lis
     return diagnostics, facts
 
 
-def _selection_failures(sub: ir.Subsystem, verdict: analysis.SelectionVerdict,
-                        behaviours: list[ir.Behaviour], where: Location) -> list[Diagnostic]:
+def _selection_failures(
+    sub: ir.Subsystem,
+    verdict: analysis.SelectionVerdict,
+    behaviours: list[ir.Behaviour],
+    where: Location,
+) -> list[Diagnostic]:
     out = []
-    maybe = ("; redcube cannot tell whether that situation can occur, since it does not decide "
-             "comparisons between two numeric names by value: check it by hand")
+    maybe = (
+        "; redcube cannot tell whether that situation can occur, since it does not decide "
+        "comparisons between two numeric names by value: check it by hand"
+    )
     if verdict.overlap is not None:
         env, holding = verdict.overlap
         certain = verdict.overlap_certain
         both = " and ".join(behaviours[i].name for i in holding)
         loc = behaviours[holding[1]].initial_location or where
-        out.append(Diagnostic(
-            loc, f"{'' if certain else 'not provable: '}initial conditions of {both} in {sub.name} "
-                 f"are not mutually exclusive: both hold when {analysis.describe(env, verdict.atoms)}",
-            "error" if certain else "warning",
-            "make the conditions exclude each other, e.g. add the negation of one to the other"
-            + ("" if certain else maybe)))
+        out.append(
+            Diagnostic(
+                loc,
+                f"{'' if certain else 'not provable: '}initial conditions of {both} in {sub.name} "
+                f"are not mutually exclusive: both hold when "
+                f"{analysis.describe(env, verdict.atoms)}",
+                "error" if certain else "warning",
+                "make the conditions exclude each other, e.g. add the negation of one to the other"
+                + ("" if certain else maybe),
+            )
+        )
     if verdict.gap is not None:
         certain = verdict.gap_certain
-        out.append(Diagnostic(
-            where, f"{'' if certain else 'not provable: '}initial conditions in {sub.name} are not "
-                   f"exhaustive: none of {', '.join(b.name for b in behaviours)} holds when "
-                   f"{analysis.describe(verdict.gap, verdict.atoms) or 'any situation'}",
-            "error" if certain else "warning",
-            "add a behaviour (e.g. Idle) whose initial condition covers that case"
-            + ("" if certain else maybe)))
+        out.append(
+            Diagnostic(
+                where,
+                f"{'' if certain else 'not provable: '}initial conditions in {sub.name} are not "
+                f"exhaustive: none of {', '.join(b.name for b in behaviours)} holds when "
+                f"{analysis.describe(verdict.gap, verdict.atoms) or 'any situation'}",
+                "error" if certain else "warning",
+                "add a behaviour (e.g. Idle) whose initial condition covers that case"
+                + ("" if certain else maybe),
+            )
+        )
     return out
 
 
-def _reachability(sub: ir.Subsystem, behaviours: list[ir.Behaviour], fixed: dict[str, Any]
-                  ) -> list[Diagnostic]:
+def _reachability(
+    sub: ir.Subsystem, behaviours: list[ir.Behaviour], fixed: dict[str, Any]
+) -> list[Diagnostic]:
     out = []
     for b in behaviours:
         if analysis.satisfiable(b.initial, fixed) is False:
             consts = ", ".join(f"{k} = {analysis.value_text(v)}" for k, v in fixed.items())
-            out.append(Diagnostic(
-                b.initial_location or Location(""),
-                f"behaviour {b.name} of {sub.name} is unreachable: its initial condition never holds"
-                + (f" (memory that no behaviour writes: {consts})" if consts else ""), "warning"))
+            out.append(
+                Diagnostic(
+                    b.initial_location or Location(""),
+                    f"behaviour {b.name} of {sub.name} is unreachable: "
+                    "its initial condition never holds"
+                    + (f" (memory that no behaviour writes: {consts})" if consts else ""),
+                    "warning",
+                )
+            )
     return out
 
 
-def _ending(sub: ir.Subsystem, b: ir.Behaviour, fixed: dict[str, Any], behaviours: list[ir.Behaviour],
-            facts: list[str]) -> list[Diagnostic]:
-    """Warn when, selected in some situation, the behaviour can never reach its terminal condition."""
+def _ending(
+    sub: ir.Subsystem,
+    b: ir.Behaviour,
+    fixed: dict[str, Any],
+    behaviours: list[ir.Behaviour],
+    facts: list[str],
+) -> list[Diagnostic]:
+    """Warn when, selected in some situation, a behaviour can never make its terminal condition
+    true."""
     written = b.writes_memory()
     frozen_names = {n for n, f in sub.memory.items() if n not in written}
     atoms = analysis.atoms_of([b.initial, b.terminal], fixed)
@@ -120,11 +158,16 @@ def _ending(sub: ir.Subsystem, b: ir.Behaviour, fixed: dict[str, Any], behaviour
                 facts.append(f"{sub.name}: {b.name} is its only behaviour and runs forever")
                 return []
             situation = analysis.describe(env, frozen) if frozen else "any situation"
-            return [Diagnostic(
-                b.terminal_location or Location(""),
-                f"behaviour {b.name} of {sub.name} can never end: selected when {situation}, its "
-                f"terminal condition cannot hold, since it does not change what that condition reads",
-                "warning", "write the memory the terminal condition tests, or test something that changes")]
+            return [
+                Diagnostic(
+                    b.terminal_location or Location(""),
+                    f"behaviour {b.name} of {sub.name} can never end: selected when {situation}, "
+                    "its terminal condition cannot hold, since it does not change what that "
+                    "condition reads",
+                    "warning",
+                    "write the memory the terminal condition tests, or test something that changes",
+                )
+            ]
     return []
 
 
@@ -141,7 +184,9 @@ def time_facts(system: ir.System) -> Iterator[str]:
     subs = system.subsystems()
     steps = ", ".join(f"{s.name} {s.period_ms} ms" for s in subs)
     devices = ", ".join(f"{d.name} {d.period_ms} ms" for d in system.devices.values())
-    yield f"time: base step {system.base_step_ms} ms; {steps}" + (f"; devices {devices}" if devices else "")
+    yield f"time: base step {system.base_step_ms} ms; {steps}" + (
+        f"; devices {devices}" if devices else ""
+    )
     for agent in system.agents.values():
         control = agent.control
         if control is None:
@@ -150,7 +195,11 @@ def time_facts(system: ir.System) -> Iterator[str]:
             if s is control:
                 continue
             ratio = Fraction(control.period_ms, s.period_ms)
-            text = str(ratio.numerator) if ratio.denominator == 1 else f"{ratio.numerator}/{ratio.denominator}"
+            text = (
+                str(ratio.numerator)
+                if ratio.denominator == 1
+                else f"{ratio.numerator}/{ratio.denominator}"
+            )
             yield f"{control.name} step / {s.name} step = {text}"
     for s in subs:
         for f in s.memory.values():
@@ -163,8 +212,10 @@ def time_facts(system: ir.System) -> Iterator[str]:
                 continue
             travel = a.value * period / 1000.0
             unit = (a.unit or "").split("/")[0] or "units"
-            yield (f"{a.name} = {a.value:g} {a.unit or ''}: {_length(travel, unit)} per {name} step "
-                   f"({period} ms)")
+            yield (
+                f"{a.name} = {a.value:g} {a.unit or ''}: {_length(travel, unit)} per {name} step "
+                f"({period} ms)"
+            )
 
 
 def _period(system: ir.System, name: str) -> int | None:

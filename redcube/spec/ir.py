@@ -136,8 +136,11 @@ class Subsystem:
 
     @property
     def title(self) -> str:
-        return {"control": "control subsystem", "virtual_effector": "virtual effector",
-                "virtual_receptor": "virtual receptor"}[self.kind]
+        return {
+            "control": "control subsystem",
+            "virtual_effector": "virtual effector",
+            "virtual_receptor": "virtual receptor",
+        }[self.kind]
 
 
 @dataclass(frozen=True)

@@ -46,8 +46,15 @@ def check_spec(path: str | Path) -> CheckResult:
         doc = load_yaml(path)
         if not isinstance(doc.data, dict):
             kind = type(doc.data).__name__
-            raise SpecError([Diagnostic(Location(name, 1, 1), f"a spec is a mapping of keys, not a {kind}",
-                                        hint="start with 'redcube: 1', 'name:', 'agents:'")])
+            raise SpecError(
+                [
+                    Diagnostic(
+                        Location(name, 1, 1),
+                        f"a spec is a mapping of keys, not a {kind}",
+                        hint="start with 'redcube: 1', 'name:', 'agents:'",
+                    )
+                ]
+            )
         model = validate_model(SpecModel, doc)
     except SpecError as exc:
         return CheckResult(name, None, sorted_diagnostics(exc.diagnostics))

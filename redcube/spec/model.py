@@ -81,10 +81,14 @@ class OutputBufferModel(_Strict):
 class BlockModel(_Strict):
     """One block of a data-flow graph: a bound transition block with its wiring."""
 
-    id: Ident | None = Field(None, description="unique in the behaviour; default: the function name")
+    id: Ident | None = Field(
+        None, description="unique in the behaviour; default: the function name"
+    )
     call: str = Field(description="module:function of a @transition_block")
     in_: dict[Ident, str] | None = Field(
-        None, alias="in", description="block parameter -> name read (memory, BUFFER.FIELD, block result)"
+        None,
+        alias="in",
+        description="block parameter -> name read (memory, BUFFER.FIELD, block result)",
     )
     out: dict[Ident, Ident] | None = Field(None, description="block result -> local name")
     params: dict[Ident, Any] | None = Field(None, description="constant parameters")
@@ -160,7 +164,8 @@ class AssumptionModel(_Strict):
     unit: str | None = None
     meaning: str | None = None
     travel_per_step: list[Ident] = Field(
-        default_factory=list, description="subsystems whose per-step travel at this speed is derived"
+        default_factory=list,
+        description="subsystems whose per-step travel at this speed is derived",
     )
 
 

@@ -171,7 +171,7 @@ class _Builder:
         tag = node.tag
         hint = "a spec is plain data: mappings, lists, strings, numbers, booleans"
         if tag.startswith("tag:yaml.org,2002:python/"):
-            message = f"Python object tag '!!{tag[len('tag:yaml.org,2002:'):]}' is refused"
+            message = f"Python object tag '!!{tag[len('tag:yaml.org,2002:') :]}' is refused"
         else:
             message = f"unsupported YAML tag '{tag}'"
         self.errors.append(Diagnostic(_loc(self.file, node.start_mark), message, hint=hint))
@@ -224,9 +224,15 @@ def _refuse_expansion(root: yaml.Node, file: str) -> None:
         if key in sizes:
             return sizes[key]
         if key in active:
-            raise SpecError([Diagnostic(
-                _loc(file, node.start_mark), "recursive alias: this node contains an alias to itself",
-                hint="an alias may repeat a value, not nest it inside itself")])
+            raise SpecError(
+                [
+                    Diagnostic(
+                        _loc(file, node.start_mark),
+                        "recursive alias: this node contains an alias to itself",
+                        hint="an alias may repeat a value, not nest it inside itself",
+                    )
+                ]
+            )
         active.add(key)
         total = 1
         if isinstance(node, yaml.MappingNode):
@@ -242,10 +248,16 @@ def _refuse_expansion(root: yaml.Node, file: str) -> None:
     except RecursionError:
         raise SpecError([Diagnostic(Location(file, 1, 1), "YAML nesting too deep")]) from None
     if total > MAX_NODES:
-        raise SpecError([Diagnostic(
-            Location(file, 1, 1),
-            f"document expands to {total} nodes, more than the limit of {MAX_NODES} (alias bomb?)",
-            hint="aliases may be used, but not to multiply the document")])
+        raise SpecError(
+            [
+                Diagnostic(
+                    Location(file, 1, 1),
+                    f"document expands to {total} nodes, more than the limit of {MAX_NODES} "
+                    "(alias bomb?)",
+                    hint="aliases may be used, but not to multiply the document",
+                )
+            ]
+        )
 
 
 def parse_yaml(text: str, file: str = "<string>") -> LocatedDoc:
@@ -268,18 +280,36 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedDoc:
             != (exc.problem_mark.line, exc.problem_mark.column)
         ):
             start = exc.context_mark
-            hint = f"{exc.context}, which starts at line {start.line + 1}, column {start.column + 1}"
-        raise SpecError([Diagnostic(_loc(file, mark), f"YAML syntax: {problem}", hint=hint)]) from None
+            hint = (
+                f"{exc.context}, which starts at line {start.line + 1}, column {start.column + 1}"
+            )
+        raise SpecError(
+            [Diagnostic(_loc(file, mark), f"YAML syntax: {problem}", hint=hint)]
+        ) from None
     except yaml.YAMLError as exc:
         raise SpecError([Diagnostic(Location(file, 1, 1), f"YAML syntax: {exc}")]) from None
     except RecursionError:
         raise SpecError([Diagnostic(Location(file, 1, 1), "YAML nesting too deep")]) from None
     except _TooDeep as exc:
-        raise SpecError([Diagnostic(_loc(file, exc.mark), f"YAML nested more than {MAX_DEPTH} levels deep",
-                                    hint="a spec is a few levels deep; look for unbalanced brackets")]) from None
+        raise SpecError(
+            [
+                Diagnostic(
+                    _loc(file, exc.mark),
+                    f"YAML nested more than {MAX_DEPTH} levels deep",
+                    hint="a spec is a few levels deep; look for unbalanced brackets",
+                )
+            ]
+        ) from None
     except _TooBig:
-        raise SpecError([Diagnostic(Location(file, 1, 1), f"document has more than {MAX_NODES} nodes",
-                                    hint="a spec is a few thousand nodes at most")]) from None
+        raise SpecError(
+            [
+                Diagnostic(
+                    Location(file, 1, 1),
+                    f"document has more than {MAX_NODES} nodes",
+                    hint="a spec is a few thousand nodes at most",
+                )
+            ]
+        ) from None
     if len(nodes) > 1:
         raise SpecError(
             [Diagnostic(_loc(file, nodes[1].start_mark), "more than one YAML document in the file")]
@@ -329,7 +359,9 @@ def load_yaml(path: str | Path, *, what: str = "spec") -> LocatedDoc:
             )
         raw = path.read_bytes()
     except OSError as exc:
-        raise SpecError([Diagnostic(Location(name), f"cannot read {what} file: {exc.strerror}")]) from None
+        raise SpecError(
+            [Diagnostic(Location(name), f"cannot read {what} file: {exc.strerror}")]
+        ) from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -341,7 +373,11 @@ def load_yaml(path: str | Path, *, what: str = "spec") -> LocatedDoc:
     doc = parse_yaml(text, name)
     if doc.data is None:
         raise SpecError(
-            [Diagnostic(Location(name, 1, 1), f"{what} file is empty", hint="see docs/spec-reference.md")]
+            [
+                Diagnostic(
+                    Location(name, 1, 1), f"{what} file is empty", hint="see docs/spec-reference.md"
+                )
+            ]
         )
     return doc
 

@@ -74,7 +74,12 @@ def accepts(port: ValueType, value: ValueType) -> bool:
         return port.kind == "float" and value.kind == "int"
     if port.kind == "vector" and port.size and value.size and port.size != value.size:
         return False
-    if port.kind == "enum" and port.values and value.values and set(value.values) - set(port.values):
+    if (
+        port.kind == "enum"
+        and port.values
+        and value.values
+        and set(value.values) - set(port.values)
+    ):
         return False
     if port.unit and value.unit and port.unit != value.unit:
         return False
@@ -86,7 +91,9 @@ def pose_from_yaml(data: Any) -> pin.SE3:
     if data == "identity":
         return pin.SE3.Identity()
     if not isinstance(data, dict):
-        raise ValueError("a pose is 'identity' or a mapping with 'xyz' and 'rpy', 'rpy_deg' or 'quat'")
+        raise ValueError(
+            "a pose is 'identity' or a mapping with 'xyz' and 'rpy', 'rpy_deg' or 'quat'"
+        )
     allowed = {"xyz", "rpy", "rpy_deg", "quat"}
     extra = set(data) - allowed
     if extra:
@@ -113,7 +120,10 @@ def pose_from_yaml(data: Any) -> pin.SE3:
 
 def pose_to_yaml(pose: pin.SE3) -> dict[str, list[float]]:
     rpy = pin.rpy.matrixToRpy(pose.rotation)
-    return {"xyz": [round(float(v), 9) for v in pose.translation], "rpy": [round(float(v), 9) for v in rpy]}
+    return {
+        "xyz": [round(float(v), 9) for v in pose.translation],
+        "rpy": [round(float(v), 9) for v in rpy],
+    }
 
 
 def _floats(data: Any, n: int, what: str) -> np.ndarray:
@@ -162,13 +172,19 @@ def conforms(vtype: ValueType, value: Any) -> str | None:
     if kind == "any":
         return None
     if kind == "float":
-        ok = isinstance(value, (float, int, np.floating, np.integer)) and not isinstance(value, bool)
+        ok = isinstance(value, (float, int, np.floating, np.integer)) and not isinstance(
+            value, bool
+        )
         return None if ok else f"expected float, got {type(value).__name__}"
     if kind == "int":
         ok = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
         return None if ok else f"expected int, got {type(value).__name__}"
     if kind == "bool":
-        return None if isinstance(value, (bool, np.bool_)) else f"expected bool, got {type(value).__name__}"
+        return (
+            None
+            if isinstance(value, (bool, np.bool_))
+            else f"expected bool, got {type(value).__name__}"
+        )
     if kind == "enum":
         if not isinstance(value, str):
             return f"expected an enum value (str), got {type(value).__name__}"
@@ -176,7 +192,11 @@ def conforms(vtype: ValueType, value: Any) -> str | None:
             return f"expected one of {', '.join(vtype.values)}, got {value!r}"
         return None
     if kind == "pose":
-        return None if isinstance(value, pin.SE3) else f"expected pinocchio.SE3, got {type(value).__name__}"
+        return (
+            None
+            if isinstance(value, pin.SE3)
+            else f"expected pinocchio.SE3, got {type(value).__name__}"
+        )
     if kind == "vector":
         if not isinstance(value, np.ndarray) or value.ndim != 1:
             return f"expected a 1-D numpy array, got {type(value).__name__}"
