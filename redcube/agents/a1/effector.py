@@ -54,12 +54,11 @@ def inverse_kinematics_step(
     """
     arm = arm_model(urdf)
     share = pin.exp6(pin.log6(motion) * (1.0 / max(n_d, 1)))
-    target = arm.fk(theta_p) * share
-    q = theta_p
-    for _ in range(iterations):
-        q, err = arm.ik_step(q, target, damping)
+    q, err, target = arm.ik_step(theta_p, None, damping, relative=share)
+    for _ in range(iterations - 1):
         if err < one_step_error:
             break  # Newton-like convergence: one iteration from so close leaves ~err² behind
+        q, err, _ = arm.ik_step(q, target, damping)
     return {"theta_d": q}
 
 

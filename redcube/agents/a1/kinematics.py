@@ -53,8 +53,11 @@ class ArmModel:
         pin.forwardKinematics(self.model, self.data, q)
         return pin.SE3(pin.updateFramePlacement(self.model, self.data, self.tcp))
 
-    def ik_step(self, q: np.ndarray, target: pin.SE3, damping: float) -> tuple[np.ndarray, float]:
-        """One damped-least-squares iteration towards `target`; new q and the error norm before it.
+    def ik_step(self, q: np.ndarray, target: pin.SE3 | None, damping: float,
+                relative: pin.SE3 | None = None) -> tuple[np.ndarray, float, pin.SE3]:
+        """One damped-least-squares iteration towards `target`; new q, the error norm before
+        it, and the target. With `relative` instead of a target, the target is X(q) · relative
+        (one kinematics pass serves both).
 
         The error is `log6(X(q)^-1 target)` in the TCP's local frame. The damping grows as the
         arm nears a singularity (manipulability sqrt(det J J^T) below `SINGULAR_W`, Nakamura's
@@ -64,7 +67,12 @@ class ArmModel:
         pin.computeJointJacobians(self.model, self.data, q)  # forward kinematics included
         current = pin.updateFramePlacement(self.model, self.data, self.tcp)
         J = pin.getFrameJacobian(self.model, self.data, self.tcp, pin.LOCAL)
-        err = pin.log6(current.actInv(target)).vector
+        if target is None:
+            assert relative is not None
+            target = current * relative
+            err = pin.log6(relative).vector
+        else:
+            err = pin.log6(current.actInv(target)).vector
         JJt = J @ J.T
         if damping:
             JJt += damping * _EYE6
@@ -76,11 +84,7 @@ class ArmModel:
             ldlt = eigenpy.LDLT(JJt)
         q_next = q + J.T @ ldlt.solve(err).ravel()
         np.minimum(np.maximum(q_next, self.lower, out=q_next), self.upper, out=q_next)
-        return q_next, math.sqrt(float(err @ err))
-
-    def residual(self, q: np.ndarray, target: pin.SE3) -> float:
-        """Norm of the pose error left at q (the twist from X(q) to target)."""
-        return float(np.linalg.norm(pin.log6(self.fk(q).actInv(target)).vector))
+        return q_next, math.sqrt(float(err @ err)), target
 
 
 _EYE6 = np.eye(6)
