@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from redcube.errors import Diagnostic, Location
+from redcube.errors import LINE_BREAK, Diagnostic, Location
 from redcube.expr.bound import Ref, Scope, bind
 from redcube.expr.parse import And, Cmp, ExprError, Name, New, Node, Not, Or, parse_predicate
 from redcube.spec import ir
@@ -52,16 +52,42 @@ class Builder:
     def warn(self, path: P, message: str, hint: str | None = None) -> None:
         self.diagnostics.append(self.doc.diag(path, message, hint=hint, severity="warning"))
 
-    def expr_location(self, path: P, col: int) -> Location:
-        base = self.doc.locate(path)
-        line = self.doc.line_text(base.line)
-        quoted = 1 if line[base.col - 1 : base.col] in ("'", '"') else 0
-        return Location(base.file, base.line, base.col + quoted + col)
+    def expr_location(self, path: P, col: int, source: str) -> Location:
+        """Where character `col` of the condition `source` (the scalar at `path`) is in the file.
 
-    def expr_error(self, path: P, exc: ExprError) -> None:
-        self.diagnostics.append(
-            Diagnostic(self.expr_location(path, exc.col), exc.message, hint=exc.hint)
-        )
+        YAML may fold a condition over several lines or quote it, but keeps its non-blank
+        characters in order, so the place is found by counting those from the scalar's start.
+        """
+        base = self.doc.locate(path)
+        lines = LINE_BREAK.split(self.doc.text)
+        if not 0 < base.line <= len(lines):
+            return base
+        row, c = base.line - 1, base.col - 1
+        first = lines[row][c : c + 1]
+        if first in ("|", ">"):
+            row, c = row + 1, 0  # a block scalar starts on the next line
+        elif first in ("'", '"'):
+            c += 1
+        wanted, total = _nonblank(source[:col]), _nonblank(source)
+        if total == 0:
+            return base
+        target = min(wanted, total - 1)  # which non-blank character to find, from 0
+        seen = 0
+        while row < len(lines):
+            line = lines[row]
+            while c < len(line):
+                if not line[c].isspace():
+                    if seen == target:
+                        after = 1 if wanted >= total else 0  # past the end: just after it
+                        return Location(base.file, row + 1, c + 1 + after)
+                    seen += 1
+                c += 1
+            row, c = row + 1, 0
+        return base
+
+    def expr_error(self, path: P, exc: ExprError, source: str) -> None:
+        location = self.expr_location(path, exc.col, source)
+        self.diagnostics.append(Diagnostic(location, exc.message, hint=exc.hint))
 
     # -- whole system ------------------------------------------------------------------
     def build(self) -> ir.System:
@@ -461,6 +487,10 @@ class Builder:
         return dict(fields)
 
 
+def _nonblank(text: str) -> int:
+    return sum(1 for ch in text if not ch.isspace())
+
+
 def buffers_named(node: Node) -> list[str]:
     """Names used as buffers in an unbound predicate: `x` in new(x) and in x.field."""
     if isinstance(node, New):
@@ -525,7 +555,7 @@ class BehaviourBuilder:
                 return None  # a block that did not resolve would have defined it
             if parsed is not None and self.broken_inputs() & set(buffers_named(parsed)):
                 return None  # it reads a buffer whose own error is reported
-            self.b.expr_error(path, exc)
+            self.b.expr_error(path, exc, source)
             return None
 
     def broken_inputs(self) -> set[str]:
