@@ -26,9 +26,8 @@ BUDGET_P99_MS = {"e1_1": 0.2, "c1": 1.0, "r1_1": 8.0}
 
 def plant_alone(seconds: float, scenario: Path, seed: int) -> float:
     """Real-time factor of the cell alone: physics at 1 kHz, camera at 25 Hz."""
-    from redcube.plant import ConveyorCell, load_scenario
+    from redcube.plant import CellConfig, ConveyorCell, load_scenario
     from redcube.runtime.plants import cell_params
-    from redcube.plant import CellConfig
     from redcube.spec.load import load_spec
 
     config = CellConfig.model_validate(cell_params(load_spec(ROOT / "specs" / "agent_a1.yaml")))
@@ -61,7 +60,9 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--scenario", type=Path, default=ROOT / "specs" / "scenarios" / "default.yaml")
+    parser.add_argument(
+        "--scenario", type=Path, default=ROOT / "specs" / "scenarios" / "default.yaml"
+    )
     args = parser.parse_args()
     alone, e2e, ratios, reports = [], [], [], []
     for _ in range(args.rounds):
@@ -72,19 +73,27 @@ def main() -> None:
         ratios.append(b / a)
         reports.append(report)
     print(f"{args.seconds:g} s simulated, seed {args.seed}, {args.rounds} alternating rounds")
-    print(f"plant alone  real-time factor: median {statistics.median(alone):.3f} "
-          f"(min {min(alone):.3f}, max {max(alone):.3f})")
-    print(f"end to end   real-time factor: median {statistics.median(e2e):.3f} "
-          f"(min {min(e2e):.3f}, max {max(e2e):.3f})")
-    print(f"ratio end-to-end / plant alone: median {statistics.median(ratios):.3f} "
-          f"(min {min(ratios):.3f}, max {max(ratios):.3f}); goal >= 0.80")
+    print(
+        f"plant alone  real-time factor: median {statistics.median(alone):.3f} "
+        f"(min {min(alone):.3f}, max {max(alone):.3f})"
+    )
+    print(
+        f"end to end   real-time factor: median {statistics.median(e2e):.3f} "
+        f"(min {min(e2e):.3f}, max {max(e2e):.3f})"
+    )
+    print(
+        f"ratio end-to-end / plant alone: median {statistics.median(ratios):.3f} "
+        f"(min {min(ratios):.3f}, max {max(ratios):.3f}); goal >= 0.80"
+    )
     for name, budget in BUDGET_P99_MS.items():
         p50 = statistics.median(r["subsystems"][name]["compute_ms"]["p50"] for r in reports)
         p99 = statistics.median(r["subsystems"][name]["compute_ms"]["p99"] for r in reports)
         worst = max(r["subsystems"][name]["compute_ms"]["max"] for r in reports)
         overruns = sum(r["subsystems"][name]["overruns"] for r in reports)
-        print(f"{name:5s} step compute: p50 {p50:.3f} ms, p99 {p99:.3f} ms (budget {budget} ms), "
-              f"max {worst:.3f} ms, overruns {overruns}")
+        print(
+            f"{name:5s} step compute: p50 {p50:.3f} ms, p99 {p99:.3f} ms (budget {budget} ms), "
+            f"max {worst:.3f} ms, overruns {overruns}"
+        )
 
 
 if __name__ == "__main__":

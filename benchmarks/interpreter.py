@@ -1,3 +1,4 @@
+# ruff: noqa: E501  (a benchmark's report lines read better unwrapped)
 """The interpreter's own cost, side by side with the `transitions` library's per-event cost.
 
 redcube: a minimal agent — one control subsystem at 1 ms with three behaviours that cycle
@@ -108,12 +109,18 @@ def main() -> None:
         ours.append(a)
         theirs.append(b)
         ratios.append(a / b)
-    print(f"redcube step (select of 3, 1 block, memory, terminal): median {statistics.median(ours):.2f} us "
-          f"({1e6 / statistics.median(ours):,.0f} steps/s)")
-    print(f"transitions event (guarded, with callback):        median {statistics.median(theirs):.2f} us "
-          f"({1e6 / statistics.median(theirs):,.0f} events/s)")
-    print(f"ratio redcube / transitions: median {statistics.median(ratios):.2f} "
-          f"(min {min(ratios):.2f}, max {max(ratios):.2f}) over {args.rounds} alternating rounds")
+    print(
+        f"redcube step (select of 3, 1 block, memory, terminal): median {statistics.median(ours):.2f} us "
+        f"({1e6 / statistics.median(ours):,.0f} steps/s)"
+    )
+    print(
+        f"transitions event (guarded, with callback):        median {statistics.median(theirs):.2f} us "
+        f"({1e6 / statistics.median(theirs):,.0f} events/s)"
+    )
+    print(
+        f"ratio redcube / transitions: median {statistics.median(ratios):.2f} "
+        f"(min {min(ratios):.2f}, max {max(ratios):.2f}) over {args.rounds} alternating rounds"
+    )
 
 
 if __name__ == "__main__":

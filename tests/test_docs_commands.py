@@ -52,7 +52,9 @@ def test_documented_command_runs(doc, command, tmp_path, monkeypatch):
     if argv[0] == "run" and "agent_a1" in argv[1] and "--duration" not in argv:
         argv += ["--duration", "2"]
     if argv[:2] == ["trace", "summary"] and not Path(argv[2]).exists():
-        CliRunner().invoke(app, ["run", "specs/examples/counter.yaml", "--duration", "1", "--trace", argv[2]])
+        CliRunner().invoke(
+            app, ["run", "specs/examples/counter.yaml", "--duration", "1", "--trace", argv[2]]
+        )
     result = CliRunner().invoke(app, argv)
     assert result.exit_code == 0, f"{doc}: {command}\n{result.output}"
     assert "Traceback" not in result.output

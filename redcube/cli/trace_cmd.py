@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Annotated
 
 import typer
 from rich.table import Table
@@ -16,8 +17,10 @@ app = typer.Typer(help="Read run traces.", no_args_is_help=True)
 
 @app.command("summary")
 def summary(
-    trace: Path = typer.Argument(..., help="A trace written by `redcube run --trace`."),
-    segments: int = typer.Option(12, "--segments", min=0, help="Timeline segments to show per subsystem."),
+    trace: Annotated[Path, typer.Argument(help="A trace written by `redcube run --trace`.")],
+    segments: Annotated[
+        int, typer.Option("--segments", min=0, help="Timeline segments to show per subsystem.")
+    ] = 12,
 ) -> None:
     """Print each subsystem's behaviour timeline and how often each behaviour ran."""
     try:
@@ -26,9 +29,15 @@ def summary(
         print_diagnostics(exc.diagnostics)
         raise typer.Exit(EXIT_INVALID) from None
     header, end = data.header, data.end
-    out.print(f"trace of {header.get('spec')} (seed {header.get('seed')}), "
-              + (f"ended at t = {end['t_ms'] / 1000:.3f} s by {end['reason']}" if end else "cut short (no end record)"),
-              markup=False)
+    out.print(
+        f"trace of {header.get('spec')} (seed {header.get('seed')}), "
+        + (
+            f"ended at t = {end['t_ms'] / 1000:.3f} s by {end['reason']}"
+            if end
+            else "cut short (no end record)"
+        ),
+        markup=False,
+    )
     if end and end.get("message"):
         out.print(f"  {end['message']}", markup=False)
     counts = Table(show_edge=False)
@@ -39,8 +48,13 @@ def summary(
         for seg in data.timelines[sub]:
             per_steps[seg.behaviour] = per_steps.get(seg.behaviour, 0) + seg.steps
         for i, (behaviour, n) in enumerate(sorted(data.selections[sub].items())):
-            counts.add_row(sub if i == 0 else "", str(data.steps[sub]) if i == 0 else "", behaviour, str(n),
-                           str(per_steps.get(behaviour, 0)))
+            counts.add_row(
+                sub if i == 0 else "",
+                str(data.steps[sub]) if i == 0 else "",
+                behaviour,
+                str(n),
+                str(per_steps.get(behaviour, 0)),
+            )
     out.print(counts)
     for sub in sorted(data.timelines):
         timeline = data.timelines[sub]

@@ -66,7 +66,8 @@ class _Transition:
         own = {local for b in tr.blocks for local in b.outputs.values()}
         self.when = compile_predicate(tr.when) if tr.when is not None else None
         self.when_after = tr.when is not None and any(
-            r.kind == "local" and r.name in own for r in refs_of(tr.when))
+            r.kind == "local" and r.name in own for r in refs_of(tr.when)
+        )
         self.assigns = [(f, _source(s)) for f, s in tr.assigns.items()]
 
 
@@ -137,8 +138,17 @@ class SubsystemRunner:
             ended = bool(behaviour.terminal(ctx))
         except KeyError as exc:
             raise self._unwritten(exc, behaviour.name, "its terminal condition") from None
-        return StepResult(next_memory, writes, behaviour.consumes, behaviour.name, ctx.steps, selected,
-                          ended, conditions, atoms)
+        return StepResult(
+            next_memory,
+            writes,
+            behaviour.consumes,
+            behaviour.name,
+            ctx.steps,
+            selected,
+            ended,
+            conditions,
+            atoms,
+        )
 
     def commit(self, result: StepResult) -> None:
         """Apply the subsystem's own part of a step: memory, step count, consumed freshness."""
@@ -164,10 +174,17 @@ class SubsystemRunner:
         holding = [b for b in self.behaviours if values[b.name]]
         atoms = self._atoms_text(ctx) if self.want_atoms or len(holding) != 1 else None
         if len(holding) != 1:
-            conds = "; ".join(f"{b.name}: {to_unicode(b.b.initial)} = {str(values[b.name]).lower()}"
-                              for b in self.behaviours)
-            what = "no initial condition holds" if not holding else (
-                "several initial conditions hold (" + ", ".join(b.name for b in holding) + ")")
+            conds = "; ".join(
+                f"{b.name}: {to_unicode(b.b.initial)} = {str(values[b.name]).lower()}"
+                for b in self.behaviours
+            )
+            what = (
+                "no initial condition holds"
+                if not holding
+                else (
+                    "several initial conditions hold (" + ", ".join(b.name for b in holding) + ")"
+                )
+            )
             raise RunError(f"{self.name} at t = {ctx.t:.3f} s: {what}: {conds}; atoms: {atoms}")
         return holding[0], values, atoms
 
@@ -179,12 +196,20 @@ class SubsystemRunner:
                 value = getter(ref)(ctx)
             except KeyError:
                 value = "unwritten"
-            parts.append(f"{ref.dotted} = {str(value).lower() if isinstance(value, bool) else value}")
+            parts.append(
+                f"{ref.dotted} = {str(value).lower() if isinstance(value, bool) else value}"
+            )
         return ", ".join(parts) or "none"
 
-    def _transition(self, tr: _Transition, ctx: Ctx, behaviour: _Behaviour) -> dict[str, Any] | None:
+    def _transition(
+        self, tr: _Transition, ctx: Ctx, behaviour: _Behaviour
+    ) -> dict[str, Any] | None:
         what = f"the transition function to {tr.target}"
-        if tr.when is not None and not tr.when_after and not self._read(tr.when, ctx, behaviour, what):
+        if (
+            tr.when is not None
+            and not tr.when_after
+            and not self._read(tr.when, ctx, behaviour, what)
+        ):
             return None
         for block in tr.blocks:
             self._call(block, ctx, behaviour)
@@ -227,15 +252,19 @@ class SubsystemRunner:
         decl = block.use.decl
         assert decl is not None
         if not isinstance(result, dict):
-            raise RunError(f"{block.where} returned {type(result).__name__}, not a dict of "
-                           f"{', '.join(decl.writes)}")
+            raise RunError(
+                f"{block.where} returned {type(result).__name__}, not a dict of "
+                f"{', '.join(decl.writes)}"
+            )
         if set(result) != set(decl.writes):
             missing = sorted(set(decl.writes) - set(result))
             extra = sorted(set(result) - set(decl.writes))
-            raise RunError(f"{block.where} broke its contract: "
-                           + (f"missing {', '.join(missing)}" if missing else "")
-                           + ("; " if missing and extra else "")
-                           + (f"undeclared {', '.join(extra)}" if extra else ""))
+            raise RunError(
+                f"{block.where} broke its contract: "
+                + (f"missing {', '.join(missing)}" if missing else "")
+                + ("; " if missing and extra else "")
+                + (f"undeclared {', '.join(extra)}" if extra else "")
+            )
         for port, vtype in decl.writes.items():
             problem = conforms(vtype, result[port])
             if problem:
@@ -251,5 +280,7 @@ class SubsystemRunner:
     def _unwritten(self, exc: KeyError, behaviour: str, what: str) -> RunError:
         missing = exc.args[0] if exc.args else "?"
         empty = [b for b, v in self.inputs.items() if not v]
-        return RunError(f"{self.name}.{behaviour}: {what} reads '{missing}', which was never written"
-                        + (f" (empty input buffers: {', '.join(empty)})" if empty else ""))
+        return RunError(
+            f"{self.name}.{behaviour}: {what} reads '{missing}', which was never written"
+            + (f" (empty input buffers: {', '.join(empty)})" if empty else "")
+        )

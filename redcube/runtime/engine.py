@@ -45,13 +45,19 @@ class StepTimes:
     ns: array
 
     def summary(self) -> dict[str, Any]:
-        data = np.frombuffer(self.ns, dtype=np.int64) if len(self.ns) else np.zeros(0, dtype=np.int64)
+        data = (
+            np.frombuffer(self.ns, dtype=np.int64) if len(self.ns) else np.zeros(0, dtype=np.int64)
+        )
         ms = data / 1e6
         pct = (lambda q: round(float(np.percentile(ms, q)), 4)) if len(ms) else (lambda q: 0.0)
         return {
             "period_ms": self.period_ms,
             "steps": int(len(ms)),
-            "compute_ms": {"p50": pct(50), "p99": pct(99), "max": round(float(ms.max()), 4) if len(ms) else 0.0},
+            "compute_ms": {
+                "p50": pct(50),
+                "p99": pct(99),
+                "max": round(float(ms.max()), 4) if len(ms) else 0.0,
+            },
             "overruns": int(np.count_nonzero(ms > self.period_ms)),
         }
 
@@ -77,7 +83,9 @@ class Interpreter:
     ) -> None:
         devices_used = [d for d in system.devices if self._bound(system, d)]
         if devices_used and plant is None:
-            raise RunError(f"the spec binds devices ({', '.join(devices_used)}) but has no plant to run them")
+            raise RunError(
+                f"the spec binds devices ({', '.join(devices_used)}) but has no plant to run them"
+            )
         self.system = system
         self.plant = plant
         self.trace = trace
@@ -88,15 +96,22 @@ class Interpreter:
         self.times = {s.name: StepTimes(s.period_ms, array("q")) for s in subs}
         self.every = {s.name: s.period_ms // self.base_ms for s in subs}
         self.routes = self._routes(subs)
-        self.sensors = [(d.name, d.period_ms // self.base_ms, sub, buf)
-                        for d in system.devices.values() for sub, buf in self._readers(subs, d.name)]
+        self.sensors = [
+            (d.name, d.period_ms // self.base_ms, sub, buf)
+            for d in system.devices.values()
+            for sub, buf in self._readers(subs, d.name)
+        ]
         self.tick = 0
         for runner in self.runners.values():
             runner.want_atoms = trace is not None
 
     @staticmethod
     def _bound(system: ir.System, device: str) -> bool:
-        return any(b.peer == device for s in system.subsystems() for b in (*s.inputs.values(), *s.outputs.values()))
+        return any(
+            b.peer == device
+            for s in system.subsystems()
+            for b in (*s.inputs.values(), *s.outputs.values())
+        )
 
     @staticmethod
     def _routes(subs: list[ir.Subsystem]) -> dict[tuple[str, str], tuple[str, str | None]]:
@@ -141,7 +156,9 @@ class Interpreter:
             plant.advance()
         self.tick += 1
 
-    def _commit(self, results: list[tuple[SubsystemRunner, StepResult, int]]) -> list[tuple[str, dict]]:
+    def _commit(
+        self, results: list[tuple[SubsystemRunner, StepResult, int]]
+    ) -> list[tuple[str, dict]]:
         for runner, result, _ in results:
             runner.commit(result)
         commands = []
@@ -155,9 +172,14 @@ class Interpreter:
         return commands
 
     # -- a whole run -------------------------------------------------------------------
-    def run(self, duration_ms: int | None = None, *, progress: Callable[[int], None] | None = None,
-            progress_every_ms: int = 100) -> RunOutcome:
-        """Run until the duration, the plant finishing, an error or Ctrl-C; never loses the trace."""
+    def run(
+        self,
+        duration_ms: int | None = None,
+        *,
+        progress: Callable[[int], None] | None = None,
+        progress_every_ms: int = 100,
+    ) -> RunOutcome:
+        """Run until the duration, the plant finishing, an error or Ctrl-C; the trace is kept."""
         end_tick = None if duration_ms is None else -(-duration_ms // self.base_ms)
         every = max(1, progress_every_ms // self.base_ms)
         outcome: RunOutcome

@@ -50,19 +50,27 @@ def _urdf_pose(data: Any) -> dict[str, list[float]]:
     import pinocchio as pin
 
     pose = pose_from_yaml(data)
-    return {"xyz": [float(v) for v in pose.translation], "rpy": [float(v) for v in pin.rpy.matrixToRpy(pose.rotation)]}
+    return {
+        "xyz": [float(v) for v in pose.translation],
+        "rpy": [float(v) for v in pin.rpy.matrixToRpy(pose.rotation)],
+    }
 
 
 def check_devices(system: ir.System) -> list[str]:
     """Problems binding the spec's devices to the cell's channels (empty when they fit)."""
     problems = []
-    kinds = {"real_effector": (EFFECTOR_INPUTS, EFFECTOR_OUTPUTS), "real_receptor": (set(), RECEPTOR_OUTPUTS)}
+    kinds = {
+        "real_effector": (EFFECTOR_INPUTS, EFFECTOR_OUTPUTS),
+        "real_receptor": (set(), RECEPTOR_OUTPUTS),
+    }
     for d in system.devices.values():
         inputs, outputs = kinds[d.kind]
         if set(d.inputs) != inputs or set(d.outputs) != outputs:
-            problems.append(f"device {d.name}: the conveyor cell's {d.kind.replace('_', ' ')} takes "
-                            f"{sorted(inputs) or 'nothing'} and gives {sorted(outputs)}; the spec declares "
-                            f"{sorted(d.inputs) or 'nothing'} and {sorted(d.outputs)}")
+            problems.append(
+                f"device {d.name}: the conveyor cell's {d.kind.replace('_', ' ')} takes "
+                f"{sorted(inputs) or 'nothing'} and gives {sorted(outputs)}; the spec declares "
+                f"{sorted(d.inputs) or 'nothing'} and {sorted(d.outputs)}"
+            )
     counts = {k: sum(d.kind == k for d in system.devices.values()) for k in kinds}
     if counts["real_effector"] > 1 or counts["real_receptor"] > 1:
         problems.append("the conveyor cell has one arm and one camera")
@@ -74,8 +82,12 @@ class CellPlant:
 
     def __init__(self, cell: Any, system: ir.System, video: Path | None = None) -> None:
         self.cell = cell
-        self.effector = next((d.name for d in system.devices.values() if d.kind == "real_effector"), None)
-        self.receptor = next((d.name for d in system.devices.values() if d.kind == "real_receptor"), None)
+        self.effector = next(
+            (d.name for d in system.devices.values() if d.kind == "real_effector"), None
+        )
+        self.receptor = next(
+            (d.name for d in system.devices.values() if d.kind == "real_receptor"), None
+        )
         self.cap_ms = cell.cap_tick * cell.dt_ms
         self.video = None
         self._last_frame: np.ndarray | None = None
@@ -124,10 +136,20 @@ class CellPlant:
 
 def _cube(record: dict[str, Any]) -> dict[str, Any]:
     """A cube's record under the report's names."""
-    out = {"id": record["id"], "color": record["color"], "target": record["target"], "size_m": record["size_m"],
-           "outcome": record["outcome"], "t_spawn_s": record["spawn_s"], "t_grasp_s": record["grasp_s"],
-           "t_release_s": record["release_s"], "grasp_error_mm": record["grasp_error_mm"]}
-    out.update({k: v for k, v in record.items() if k in ("yaw_deg", "lateral_m", "mass_kg", "end_s")})
+    out = {
+        "id": record["id"],
+        "color": record["color"],
+        "target": record["target"],
+        "size_m": record["size_m"],
+        "outcome": record["outcome"],
+        "t_spawn_s": record["spawn_s"],
+        "t_grasp_s": record["grasp_s"],
+        "t_release_s": record["release_s"],
+        "grasp_error_mm": record["grasp_error_mm"],
+    }
+    out.update(
+        {k: v for k, v in record.items() if k in ("yaw_deg", "lateral_m", "mass_kg", "end_s")}
+    )
     return out
 
 
@@ -138,13 +160,22 @@ def make_conveyor_cell(system: ir.System, options: RunOptions) -> tuple[CellPlan
     problems = check_devices(system)
     if problems:
         raise SpecError([Diagnostic(Location(system.file), p) for p in problems])
-    scenario_path = options.scenario or (Path(system.plant.scenario) if system.plant and system.plant.scenario else None)
+    scenario_path = options.scenario or (
+        Path(system.plant.scenario) if system.plant and system.plant.scenario else None
+    )
     scenario = load_scenario(scenario_path) if scenario_path is not None else None
     try:
         config = CellConfig.model_validate(cell_params(system))
     except ValidationError as exc:
-        raise SpecError([Diagnostic(Location(system.file), f"plant parameters: {e['msg']} at "
-                                    f"{'.'.join(str(x) for x in e['loc'])}") for e in exc.errors()]) from None
+        raise SpecError(
+            [
+                Diagnostic(
+                    Location(system.file),
+                    f"plant parameters: {e['msg']} at {'.'.join(str(x) for x in e['loc'])}",
+                )
+                for e in exc.errors()
+            ]
+        ) from None
     cell = ConveyorCell(config, scenario, seed=options.seed, gui=options.gui)
     if options.duration_s is not None:
         pass  # the interpreter stops at the duration; the cell keeps its own cap

@@ -45,9 +45,17 @@ def writable(path: Path | None, what: str) -> None:
         return
     parent = path.resolve().parent
     if not parent.is_dir():
-        raise SpecError([Diagnostic(Location(str(path)), f"cannot write the {what}: folder {parent} does not exist")])
+        raise SpecError(
+            [
+                Diagnostic(
+                    Location(str(path)), f"cannot write the {what}: folder {parent} does not exist"
+                )
+            ]
+        )
     if path.is_dir():
-        raise SpecError([Diagnostic(Location(str(path)), f"cannot write the {what}: it is a folder")])
+        raise SpecError(
+            [Diagnostic(Location(str(path)), f"cannot write the {what}: it is a folder")]
+        )
 
 
 def needs_display(options: RunOptions) -> None:
@@ -55,10 +63,20 @@ def needs_display(options: RunOptions) -> None:
     import os
     import sys
 
-    if options.gui and sys.platform.startswith("linux") and not (
-            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise SpecError([Diagnostic(Location("--gui"), "--gui needs a display, and none is set (DISPLAY)",
-                                    hint="run without --gui, or under a display server such as Xvfb")])
+    if (
+        options.gui
+        and sys.platform.startswith("linux")
+        and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    ):
+        raise SpecError(
+            [
+                Diagnostic(
+                    Location("--gui"),
+                    "--gui needs a display, and none is set (DISPLAY)",
+                    hint="run without --gui, or under a display server such as Xvfb",
+                )
+            ]
+        )
 
 
 def make_plant(system: ir.System, options: RunOptions) -> tuple[Plant | None, int]:
@@ -67,26 +85,49 @@ def make_plant(system: ir.System, options: RunOptions) -> tuple[Plant | None, in
         return None, 0 if options.seed is None else options.seed
     needs_display(options)
     if system.plant.model != "conveyor_cell":
-        raise SpecError([Diagnostic(Location(system.file), f"unknown plant model '{system.plant.model}'",
-                                    hint="the available plant is: conveyor_cell")])
+        raise SpecError(
+            [
+                Diagnostic(
+                    Location(system.file),
+                    f"unknown plant model '{system.plant.model}'",
+                    hint="the available plant is: conveyor_cell",
+                )
+            ]
+        )
     from redcube.runtime.plants import make_conveyor_cell
 
     return make_conveyor_cell(system, options)
 
 
-def run_system(system: ir.System, options: RunOptions,
-               progress: Callable[[int, Interpreter], None] | None = None) -> RunResult:
+def run_system(
+    system: ir.System,
+    options: RunOptions,
+    progress: Callable[[int, Interpreter], None] | None = None,
+) -> RunResult:
     """Run a checked System; bad options are SpecError before anything runs."""
-    for path, what in ((options.trace, "trace"), (options.report, "report"), (options.video, "video")):
+    for path, what in (
+        (options.trace, "trace"),
+        (options.report, "report"),
+        (options.video, "video"),
+    ):
         writable(path, what)
     plant, seed = make_plant(system, options)
     trace = None
     try:
         if options.trace is not None:
-            trace = TraceWriter(options.trace, header={
-                "spec": system.file, "seed": seed, "redcube": __version__, "base_step_ms": system.base_step_ms,
-                "subsystems": {s.name: s.period_ms for s in system.subsystems()}})
-        interp = Interpreter(system, plant=plant, trace=trace, check_contracts=options.check_contracts)
+            trace = TraceWriter(
+                options.trace,
+                header={
+                    "spec": system.file,
+                    "seed": seed,
+                    "redcube": __version__,
+                    "base_step_ms": system.base_step_ms,
+                    "subsystems": {s.name: s.period_ms for s in system.subsystems()},
+                },
+            )
+        interp = Interpreter(
+            system, plant=plant, trace=trace, check_contracts=options.check_contracts
+        )
         duration_ms = None
         if options.duration_s is not None:
             duration_ms = int(round(options.duration_s * 1000))
@@ -109,8 +150,14 @@ def run_system(system: ir.System, options: RunOptions,
     return RunResult(outcome, report)
 
 
-def build_report(system: ir.System, interp: Interpreter, outcome: RunOutcome, wall_s: float, seed: int,
-                 plant: Plant | None) -> dict[str, Any]:
+def build_report(
+    system: ir.System,
+    interp: Interpreter,
+    outcome: RunOutcome,
+    wall_s: float,
+    seed: int,
+    plant: Plant | None,
+) -> dict[str, Any]:
     sim_s = interp.t_ms / 1000.0
     report: dict[str, Any] = {
         "spec": system.file,
@@ -121,9 +168,13 @@ def build_report(system: ir.System, interp: Interpreter, outcome: RunOutcome, wa
         "wall_time_s": round(wall_s, 3),
         "real_time_factor": round(sim_s / wall_s, 3) if wall_s > 0 else None,
         "subsystems": interp.timing(),
-        "behaviours": {name: {"selected": r.selections, "steps": r.behaviour_steps}
-                       for name, r in interp.runners.items()},
-        "final_memory": {name: to_json({k: v for k, v in r.memory.items()}) for name, r in interp.runners.items()},
+        "behaviours": {
+            name: {"selected": r.selections, "steps": r.behaviour_steps}
+            for name, r in interp.runners.items()
+        },
+        "final_memory": {
+            name: to_json({k: v for k, v in r.memory.items()}) for name, r in interp.runners.items()
+        },
     }
     if plant is not None and hasattr(plant, "summary"):
         report.update(plant.summary())

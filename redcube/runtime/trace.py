@@ -25,8 +25,13 @@ class TraceWriter:
 
     def step(self, t_ms: int, sub: str, result: Any, elapsed_ns: int) -> None:
         record: dict[str, Any] = {
-            "type": "step", "t_ms": t_ms, "sub": sub, "behaviour": result.behaviour, "steps": result.steps,
-            "selected": result.selected, "ended": result.ended,
+            "type": "step",
+            "t_ms": t_ms,
+            "sub": sub,
+            "behaviour": result.behaviour,
+            "steps": result.steps,
+            "selected": result.selected,
+            "ended": result.ended,
         }
         if result.selected:
             record["conditions"] = result.conditions
@@ -82,10 +87,18 @@ def read_trace(path: str | Path) -> TraceSummary:
             except json.JSONDecodeError:
                 if summary is not None and number > 1:
                     break  # a line cut by a crash ends the readable trace
-                raise SpecError([Diagnostic(Location(str(path), number, 1), "not a redcube trace (JSON Lines)")]) from None
+                raise SpecError(
+                    [Diagnostic(Location(str(path), number, 1), "not a redcube trace (JSON Lines)")]
+                ) from None
             if summary is None:
                 if not isinstance(record, dict) or record.get("type") != "header":
-                    raise SpecError([Diagnostic(Location(str(path), number, 1), "trace does not start with a header")])
+                    raise SpecError(
+                        [
+                            Diagnostic(
+                                Location(str(path), number, 1), "trace does not start with a header"
+                            )
+                        ]
+                    )
                 summary = TraceSummary(record, None)
                 continue
             _add(summary, record, open_segments)

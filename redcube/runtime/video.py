@@ -1,4 +1,4 @@
-"""`--video`: an MP4 of the camera image beside a side view of the cell, one frame per camera frame."""
+"""`--video`: an MP4 of the camera image beside a side view of the cell, per camera frame."""
 
 from __future__ import annotations
 
@@ -18,7 +18,9 @@ class VideoWriter:
         import imageio.v2 as imageio
 
         self.cell = cell
-        self.writer = imageio.get_writer(str(path), fps=fps, codec="libx264", quality=6, macro_block_size=8)
+        self.writer = imageio.get_writer(
+            str(path), fps=fps, codec="libx264", quality=6, macro_block_size=8
+        )
         self.last = np.zeros((SIDE_H, SIDE_W, 3), dtype=np.uint8)
 
     def frame(self, image: np.ndarray | None) -> None:
@@ -29,8 +31,13 @@ class VideoWriter:
         side = self.cell.render_side_view(SIDE_W, SIDE_H)
         frame = np.concatenate([self.last, side], axis=1)
         label = f"t = {self.cell.time_s:6.2f} s"
-        for color, thickness in (((255, 255, 255), 3), ((0, 0, 0), 1)):  # outlined: readable on any background
-            cv2.putText(frame, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6, color, thickness, cv2.LINE_AA)
+        for color, thickness in (
+            ((255, 255, 255), 3),
+            ((0, 0, 0), 1),
+        ):  # outlined: readable on any background
+            cv2.putText(
+                frame, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6, color, thickness, cv2.LINE_AA
+            )
         self.writer.append_data(frame)
 
     def close(self) -> None:

@@ -19,8 +19,19 @@ def cube_in_camera(x: float, y: float, z: float = 0.125, yaw: float = 0.0) -> pi
 
 
 def track(**kw):
-    args = dict(X_0C=X_0C, X_CG=cube_in_camera(-0.3, 0.4), t_img=1.0, w=0.05, t=1.01, p=np.zeros(3),
-                v=np.zeros(3), t_p=-1.0, w_f=0.0, n=0, closing=False)
+    args = dict(
+        X_0C=X_0C,
+        X_CG=cube_in_camera(-0.3, 0.4),
+        t_img=1.0,
+        w=0.05,
+        t=1.01,
+        p=np.zeros(3),
+        v=np.zeros(3),
+        t_p=-1.0,
+        w_f=0.0,
+        n=0,
+        closing=False,
+    )
     args.update(kw)
     return tracking.track_cube(**args)
 
@@ -31,13 +42,23 @@ def test_first_measurement_starts_a_track_and_predicts_ahead_by_the_lead():
     np.testing.assert_allclose(out["p_next"], [-0.3, 0.4, 0.125], atol=1e-12)
     np.testing.assert_allclose(out["v_next"], 0.0)
     np.testing.assert_allclose(out["X_0G"].translation, [-0.3, 0.4, 0.125], atol=1e-12)
-    np.testing.assert_allclose((X_0C * out["X_CG_hat"]).translation, out["X_0G"].translation, atol=1e-12)
+    np.testing.assert_allclose(
+        (X_0C * out["X_CG_hat"]).translation, out["X_0G"].translation, atol=1e-12
+    )
 
 
 def test_second_measurement_gives_the_belt_velocity_and_the_prediction_moves_with_it():
     first = track()
-    second = track(X_CG=cube_in_camera(-0.296, 0.4), t_img=1.04, t=1.05, p=first["p_next"], v=first["v_next"],
-                   t_p=first["t_p_next"], w_f=first["w_next"], n=first["n_next"])
+    second = track(
+        X_CG=cube_in_camera(-0.296, 0.4),
+        t_img=1.04,
+        t=1.05,
+        p=first["p_next"],
+        v=first["v_next"],
+        t_p=first["t_p_next"],
+        w_f=first["w_next"],
+        n=first["n_next"],
+    )
     np.testing.assert_allclose(second["v_next"], [0.1, 0.0, 0.0], atol=1e-9)
     # Predicted at t + lead = 1.06, 20 ms after the image: 2 mm further.
     np.testing.assert_allclose(second["X_0G"].translation, [-0.294, 0.4, 0.125], atol=1e-9)
@@ -54,7 +75,14 @@ def test_a_far_measurement_is_ignored_while_the_track_is_fresh_and_taken_when_st
 
 
 def test_closing_coasts_the_track():
-    base = dict(p=np.array([-0.3, 0.4, 0.125]), v=np.array([0.1, 0, 0]), t_p=1.0, w_f=0.05, n=5, closing=True)
+    base = dict(
+        p=np.array([-0.3, 0.4, 0.125]),
+        v=np.array([0.1, 0, 0]),
+        t_p=1.0,
+        w_f=0.05,
+        n=5,
+        closing=True,
+    )
     out = track(X_CG=cube_in_camera(-0.29, 0.41), t_img=1.04, t=1.2, **base)
     assert out["t_p_next"] == 1.0
     np.testing.assert_allclose(out["X_0G"].translation, [-0.3 + 0.1 * 0.21, 0.4, 0.125], atol=1e-9)
@@ -73,15 +101,24 @@ def test_pose_error_mod90_takes_the_nearest_of_the_four_grasps(yaw_deg):
 def test_approach_stays_high_until_over_the_cube_then_comes_down():
     X_0E = pin.SE3(DOWN, np.array([0.0, 0.4, 0.3]))
     to_grasp = X_0E.actInv(pin.SE3(DOWN, np.array([0.1, 0.4, 0.125])))
-    far = tracking.approach_from_above(to_grasp, X_0E, hover_m=0.1, slope=2.0, yaw_slope_m_per_rad=0.2)
+    far = tracking.approach_from_above(
+        to_grasp, X_0E, hover_m=0.1, slope=2.0, yaw_slope_m_per_rad=0.2
+    )
     assert not far["aligned"]
     np.testing.assert_allclose((X_0E * far["target"]).translation, [0.1, 0.4, 0.225], atol=1e-12)
     near_E = pin.SE3(DOWN, np.array([0.1 - 0.01, 0.4, 0.2]))
-    near = tracking.approach_from_above(near_E.actInv(pin.SE3(DOWN, np.array([0.1, 0.4, 0.125]))), near_E,
-                                        hover_m=0.1, slope=2.0, yaw_slope_m_per_rad=0.2)
+    near = tracking.approach_from_above(
+        near_E.actInv(pin.SE3(DOWN, np.array([0.1, 0.4, 0.125]))),
+        near_E,
+        hover_m=0.1,
+        slope=2.0,
+        yaw_slope_m_per_rad=0.2,
+    )
     np.testing.assert_allclose((near_E * near["target"]).translation, [0.1, 0.4, 0.145], atol=1e-12)
     above = pin.SE3(DOWN, np.array([0.1, 0.4, 0.2]))
-    over = tracking.approach_from_above(above.actInv(pin.SE3(DOWN, np.array([0.1, 0.4, 0.125]))), above)
+    over = tracking.approach_from_above(
+        above.actInv(pin.SE3(DOWN, np.array([0.1, 0.4, 0.125]))), above
+    )
     assert over["aligned"]
 
 
@@ -92,7 +129,9 @@ def test_lift_first_goes_straight_up_before_travelling():
     assert not out["direct"]
     np.testing.assert_allclose((X_0E * out["target"]).translation, [-0.3, 0.4, 0.3], atol=1e-12)
     high = pin.SE3(DOWN, np.array([-0.3, 0.4, 0.31]))
-    assert tracking.lift_first(high.actInv(pin.SE3(DOWN, np.array([0.35, -0.15, 0.25]))), high)["direct"]
+    assert tracking.lift_first(high.actInv(pin.SE3(DOWN, np.array([0.35, -0.15, 0.25]))), high)[
+        "direct"
+    ]
 
 
 def test_tracking_regulator_saturates_feeds_forward_and_arrives_only_at_the_grasp():
@@ -100,18 +139,23 @@ def test_tracking_regulator_saturates_feeds_forward_and_arrives_only_at_the_gras
     big = pin.SE3(np.eye(3), np.array([0.05, 0.0, 0.0]))
     out = tracking.tracking_regulator(big, np.zeros(3), X_0E, aligned=False)
     assert np.linalg.norm(out["motion"].translation) == pytest.approx(0.01) and not out["arrived"]
-    still = tracking.tracking_regulator(pin.SE3.Identity(), np.array([0.1, 0, 0]), X_0E, aligned=True,
-                                        period_s=0.01)
+    still = tracking.tracking_regulator(
+        pin.SE3.Identity(), np.array([0.1, 0, 0]), X_0E, aligned=True, period_s=0.01
+    )
     # The belt's 1 mm per step along world x is x in the gripper frame too (R = diag(1,-1,-1)).
     np.testing.assert_allclose(still["motion"].translation, [0.001, 0, 0], atol=1e-12)
     assert still["arrived"]
-    assert not tracking.tracking_regulator(pin.SE3.Identity(), np.zeros(3), X_0E, aligned=False)["arrived"]
+    assert not tracking.tracking_regulator(pin.SE3.Identity(), np.zeros(3), X_0E, aligned=False)[
+        "arrived"
+    ]
 
 
 def test_around_the_base_turns_by_at_most_the_step_and_keeps_its_distance():
     X_0E = pin.SE3(DOWN, np.array([0.35, -0.15, 0.25]))
     goal = pin.SE3(DOWN, np.array([-0.3, 0.4, 0.2]))
-    out = tracking.around_the_base(X_0E.actInv(goal), X_0E, True, max_turn_rad=0.35, r_min=0.3, z_min=0.25)
+    out = tracking.around_the_base(
+        X_0E.actInv(goal), X_0E, True, max_turn_rad=0.35, r_min=0.3, z_min=0.25
+    )
     assert not out["direct_next"]
     way = (X_0E * out["routed"]).translation
     turn = math.atan2(way[1], way[0]) - math.atan2(-0.15, 0.35)
@@ -133,10 +177,17 @@ def test_grip_latches_and_status_waits_for_the_fingers_to_stall_on_the_cube():
     held = grasp.pick_status(True, 0.0499, 0.0500, **common)
     assert held["STATUS"] == "BUSY" and not held["give_up"]
     empty = grasp.pick_status(True, 0.0405, 0.0410, **common)
-    assert empty["STATUS"] == "FREE" and empty["give_up"] and not empty["closing_after"] and empty["n_after"] == 0
+    assert (
+        empty["STATUS"] == "FREE"
+        and empty["give_up"]
+        and not empty["closing_after"]
+        and empty["n_after"] == 0
+    )
     lost = grasp.pick_status(False, 0.08, 0.08, **{**common, "t": 3.5})
     assert lost["give_up"]
-    gone = grasp.pick_status(False, 0.08, 0.08, **{**common, "X_0G": pin.SE3(np.eye(3), np.array([0.5, 0.4, 0.1]))})
+    gone = grasp.pick_status(
+        False, 0.08, 0.08, **{**common, "X_0G": pin.SE3(np.eye(3), np.array([0.5, 0.4, 0.1]))}
+    )
     assert gone["give_up"]
 
 
@@ -152,4 +203,6 @@ def test_release_latches_and_status_waits_for_open_fingers_or_sees_a_slip():
 def test_predict_gripper_adds_the_command_in_flight():
     X_0E = pin.SE3(DOWN, np.array([0.0, 0.4, 0.3]))
     u = pin.SE3(np.eye(3), np.array([0.01, 0, 0]))
-    np.testing.assert_allclose(grasp.predict_gripper(X_0E, u)["X_0E_hat"].translation, [0.01, 0.4, 0.3])
+    np.testing.assert_allclose(
+        grasp.predict_gripper(X_0E, u)["X_0E_hat"].translation, [0.01, 0.4, 0.3]
+    )

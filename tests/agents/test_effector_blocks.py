@@ -28,16 +28,23 @@ def test_forward_kinematics_agrees_with_pybullet():
     client = p.connect(p.DIRECT)
     try:
         body = p.loadURDF(str(ARM_URDF), useFixedBase=True, physicsClientId=client)
-        index = {p.getJointInfo(body, j, physicsClientId=client)[1].decode(): j
-                 for j in range(p.getNumJoints(body, physicsClientId=client))}
-        tcp = next(j for j in range(p.getNumJoints(body, physicsClientId=client))
-                   if p.getJointInfo(body, j, physicsClientId=client)[12].decode() == "tcp")
+        index = {
+            p.getJointInfo(body, j, physicsClientId=client)[1].decode(): j
+            for j in range(p.getNumJoints(body, physicsClientId=client))
+        }
+        tcp = next(
+            j
+            for j in range(p.getNumJoints(body, physicsClientId=client))
+            if p.getJointInfo(body, j, physicsClientId=client)[12].decode() == "tcp"
+        )
         rng = np.random.default_rng(0)
         for _ in range(20):
             q = rng.uniform(-3, 3, 6)
             for name, value in zip(JOINT_NAMES, q, strict=True):
                 p.resetJointState(body, index[name], value, physicsClientId=client)
-            pos = p.getLinkState(body, tcp, computeForwardKinematics=True, physicsClientId=client)[4]
+            pos = p.getLinkState(body, tcp, computeForwardKinematics=True, physicsClientId=client)[
+                4
+            ]
             X = effector.forward_kinematics(q)["T_0E"]
             np.testing.assert_allclose(X.translation, pos, atol=1e-6)
     finally:
@@ -45,8 +52,11 @@ def test_forward_kinematics_agrees_with_pybullet():
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.lists(st.floats(-0.01, 0.01), min_size=3, max_size=3), st.lists(st.floats(-0.03, 0.03), min_size=3, max_size=3),
-       st.integers(1, 10))
+@given(
+    st.lists(st.floats(-0.01, 0.01), min_size=3, max_size=3),
+    st.lists(st.floats(-0.03, 0.03), min_size=3, max_size=3),
+    st.integers(1, 10),
+)
 def test_n_d_inverse_kinematics_shares_make_the_motion(dp, dr, n_d):
     motion = pin.SE3(pin.rpy.rpyToMatrix(*dr), np.array(dp))
     arm = arm_model()

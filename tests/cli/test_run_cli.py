@@ -12,10 +12,25 @@ from tests.conftest import SPECS
 COUNTER = str(SPECS / "examples" / "counter.yaml")
 
 
-def test_run_without_a_plant_prints_a_summary_and_writes_report_and_trace(runner: CliRunner, tmp_path):
+def test_run_without_a_plant_prints_a_summary_and_writes_report_and_trace(
+    runner: CliRunner, tmp_path
+):
     report, trace = tmp_path / "r.json", tmp_path / "t.jsonl"
-    result = runner.invoke(app, ["run", COUNTER, "--duration", "2", "--seed", "7", "--report", str(report),
-                                 "--trace", str(trace)])
+    result = runner.invoke(
+        app,
+        [
+            "run",
+            COUNTER,
+            "--duration",
+            "2",
+            "--seed",
+            "7",
+            "--report",
+            str(report),
+            "--trace",
+            str(trace),
+        ],
+    )
     assert result.exit_code == 0, result.output
     assert "2.000 s simulated" in result.output and "ticker" in result.output
     data = json.loads(report.read_text())
@@ -39,7 +54,9 @@ def test_missing_spec_is_exit_1(runner: CliRunner, tmp_path):
 
 def test_invalid_spec_runs_nothing(runner: CliRunner, tmp_path):
     bad = tmp_path / "bad.yaml"
-    bad.write_text((SPECS / "examples" / "counter.yaml").read_text().replace("period_ms: 100", "period_ms: 0"))
+    bad.write_text(
+        (SPECS / "examples" / "counter.yaml").read_text().replace("period_ms: 100", "period_ms: 0")
+    )
     result = runner.invoke(app, ["run", str(bad)])
     assert result.exit_code == 1 and "nothing was run" in result.output
 
@@ -59,7 +76,9 @@ def test_bad_scenario_file_is_a_located_error(runner: CliRunner, tmp_path):
 
 
 def test_missing_scenario_file_is_exit_1(runner: CliRunner, tmp_path):
-    result = runner.invoke(app, ["run", str(SPECS / "agent_a1.yaml"), "--scenario", str(tmp_path / "x.yaml")])
+    result = runner.invoke(
+        app, ["run", str(SPECS / "agent_a1.yaml"), "--scenario", str(tmp_path / "x.yaml")]
+    )
     assert result.exit_code == 1 and "not found" in result.output
 
 
@@ -70,9 +89,24 @@ def test_ctrl_c_keeps_the_trace_and_the_report(tmp_path):
     import time
 
     report, trace = tmp_path / "r.json", tmp_path / "t.jsonl"
-    proc = subprocess.Popen([sys.executable, "-m", "redcube.cli", "run", COUNTER, "--duration", "100000",
-                             "--report", str(report), "--trace", str(trace)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "redcube.cli",
+            "run",
+            COUNTER,
+            "--duration",
+            "100000",
+            "--report",
+            str(report),
+            "--trace",
+            str(trace),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.time() + 30
     while time.time() < deadline and (not trace.exists() or trace.stat().st_size < 5000):
         time.sleep(0.1)

@@ -11,20 +11,48 @@ from redcube.cli.main import app
 from tests.conftest import SPECS
 
 REPORT_KEYS = {
-    "targets_spawned", "targets_binned", "targets_missed", "targets_dropped", "non_targets_spawned",
-    "non_targets_binned", "sim_time_s", "wall_time_s", "real_time_factor", "subsystems", "cubes",
+    "targets_spawned",
+    "targets_binned",
+    "targets_missed",
+    "targets_dropped",
+    "non_targets_spawned",
+    "non_targets_binned",
+    "sim_time_s",
+    "wall_time_s",
+    "real_time_factor",
+    "subsystems",
+    "cubes",
 }
-CUBE_KEYS = {"id", "color", "target", "size_m", "outcome", "t_spawn_s", "t_grasp_s", "t_release_s",
-             "grasp_error_mm"}
+CUBE_KEYS = {
+    "id",
+    "color",
+    "target",
+    "size_m",
+    "outcome",
+    "t_spawn_s",
+    "t_grasp_s",
+    "t_release_s",
+    "grasp_error_mm",
+}
 
 
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("run")
     report, trace = tmp / "report.json", tmp / "trace.jsonl"
-    result = CliRunner().invoke(app, [
-        "run", str(SPECS / "agent_a1.yaml"), "--scenario", str(SPECS / "scenarios" / "short.yaml"),
-        "--report", str(report), "--trace", str(trace)])
+    result = CliRunner().invoke(
+        app,
+        [
+            "run",
+            str(SPECS / "agent_a1.yaml"),
+            "--scenario",
+            str(SPECS / "scenarios" / "short.yaml"),
+            "--report",
+            str(report),
+            "--trace",
+            str(trace),
+        ],
+    )
     return result, json.loads(report.read_text()), trace
 
 
@@ -67,8 +95,20 @@ def test_same_seed_same_trace(tmp_path):
     traces = []
     for name in ("a", "b"):
         trace = tmp_path / f"{name}.jsonl"
-        result = CliRunner().invoke(app, ["run", str(SPECS / "agent_a1.yaml"), "--seed", "3", "--duration", "1.5",
-                                          "--trace", str(trace), "--quiet"])
+        result = CliRunner().invoke(
+            app,
+            [
+                "run",
+                str(SPECS / "agent_a1.yaml"),
+                "--seed",
+                "3",
+                "--duration",
+                "1.5",
+                "--trace",
+                str(trace),
+                "--quiet",
+            ],
+        )
         assert result.exit_code == 0, result.output
         lines = [json.loads(x) for x in trace.read_text().splitlines()]
         traces.append([{k: v for k, v in r.items() if k not in ("compute_us",)} for r in lines])
@@ -81,8 +121,10 @@ def test_video_has_one_frame_per_camera_frame(tmp_path):
     import imageio.v2 as imageio
 
     video = tmp_path / "run.mp4"
-    result = CliRunner().invoke(app, ["run", str(SPECS / "agent_a1.yaml"), "--duration", "1", "--video", str(video),
-                                      "--quiet"])
+    result = CliRunner().invoke(
+        app,
+        ["run", str(SPECS / "agent_a1.yaml"), "--duration", "1", "--video", str(video), "--quiet"],
+    )
     assert result.exit_code == 0, result.output
     reader = imageio.get_reader(str(video))
     frames = sum(1 for _ in reader)

@@ -26,7 +26,9 @@ def load(path: Path):
     return result.system
 
 
-def run_trace(path: Path, duration_ms: int, *, check: bool = True) -> tuple[list[dict], Interpreter]:
+def run_trace(
+    path: Path, duration_ms: int, *, check: bool = True
+) -> tuple[list[dict], Interpreter]:
     system = load(path)
     trace_path = path.with_suffix(".jsonl")
     trace = TraceWriter(trace_path, header={"spec": "x"})

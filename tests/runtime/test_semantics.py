@@ -134,7 +134,9 @@ def test_terminal_condition_reads_the_next_memory_and_steps_counts_this_step(tmp
 
 
 def test_reading_a_buffer_never_written_is_a_located_run_error(tmp_path):
-    text = TWO_RATES.format(c_period=10, r_period=10).replace("initial: not new(x)\n", "initial: x.count < 0\n")
+    text = TWO_RATES.format(c_period=10, r_period=10).replace(
+        "initial: not new(x)\n", "initial: x.count < 0\n"
+    )
     text = text.replace("initial: new(x)\n", "initial: x.count >= 0\n")
     system = load(write_spec(tmp_path, text))
     outcome = Interpreter(system).run(20)
@@ -143,7 +145,9 @@ def test_reading_a_buffer_never_written_is_a_located_run_error(tmp_path):
 
 
 def test_block_contract_violation_names_the_block(tmp_path):
-    text = TWO_RATES.format(c_period=10, r_period=10).replace("blocks_for_tests:increment", "blocks_for_tests:returns_float")
+    text = TWO_RATES.format(c_period=10, r_period=10).replace(
+        "blocks_for_tests:increment", "blocks_for_tests:returns_float"
+    )
     system = load(write_spec(tmp_path, text))
     outcome = Interpreter(system, check_contracts=True).run(20)
     assert outcome.reason == "error"
@@ -152,12 +156,17 @@ def test_block_contract_violation_names_the_block(tmp_path):
 
 def test_no_initial_condition_holding_stops_with_the_atoms(tmp_path):
     text = HOLD.replace("initial: phase == B", "initial: phase == B and n > m")
-    text = text.replace("          n: {type: int, init: 0}\n", "          n: {type: int, init: 0}\n          m: {type: int, init: 5}\n")
+    text = text.replace(
+        "          n: {type: int, init: 0}\n",
+        "          n: {type: int, init: 0}\n          m: {type: int, init: 5}\n",
+    )
     system = load(write_spec(tmp_path, text))  # numeric atom: only a warning at validate time
     outcome = Interpreter(system).run(20)
     assert outcome.reason == "error"
     assert "no initial condition holds" in outcome.message
-    assert "phase = B" in outcome.message and "n = 0" in outcome.message and "m = 5" in outcome.message
+    assert (
+        "phase = B" in outcome.message and "n = 0" in outcome.message and "m = 5" in outcome.message
+    )
 
 
 DEVICE = """

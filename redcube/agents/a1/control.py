@@ -15,7 +15,10 @@ from redcube.blocks import transition_block
 
 def is_zero_motion(motion: pin.SE3) -> bool:
     """The seed's "the motion is zero": exactly the identity (the regulator returns it so)."""
-    return bool(np.array_equal(motion.translation, np.zeros(3)) and np.array_equal(motion.rotation, np.eye(3)))
+    return bool(
+        np.array_equal(motion.translation, np.zeros(3))
+        and np.array_equal(motion.rotation, np.eye(3))
+    )
 
 
 @transition_block(
@@ -75,8 +78,10 @@ def regulator(
     """
     p = error.translation * gain
     rot_vec = pin.log3(error.rotation) * gain
-    if (float(np.linalg.norm(error.translation)) <= tolerance_m
-            and float(np.linalg.norm(pin.log3(error.rotation))) <= tolerance_rad):
+    if (
+        float(np.linalg.norm(error.translation)) <= tolerance_m
+        and float(np.linalg.norm(pin.log3(error.rotation))) <= tolerance_rad
+    ):
         return {"motion": pin.SE3.Identity(), "arrived": True}
     dist, angle = float(np.linalg.norm(p)), float(np.linalg.norm(rot_vec))
     p_step = p * min(1.0, max_step_m / dist) if dist > 0 else p.copy()
@@ -87,7 +92,8 @@ def regulator(
 @transition_block(
     reads={"motion": "pose", "w": "float", "k": "float", "w_max": "float"},
     writes={"w_e": "float"},
-    latex=r"w_e = \begin{cases} w - k & {}^{E}T_{d',c} = \mathbf{1} \\ w_{max} & \text{otherwise}\end{cases}",
+    latex=r"w_e = \begin{cases} w - k & {}^{E}T_{d',c} = \mathbf{1} \\ "
+    r"w_{max} & \text{otherwise}\end{cases}",
 )
 def grip_on_arrival(motion: pin.SE3, w: float, k: float, w_max: float) -> dict[str, float]:
     """Pick's gripper: close on the cube (its width less the margin) once there, else open."""
@@ -97,7 +103,8 @@ def grip_on_arrival(motion: pin.SE3, w: float, k: float, w_max: float) -> dict[s
 @transition_block(
     reads={"motion": "pose", "w_p": "float", "w_max": "float"},
     writes={"w_e": "float"},
-    latex=r"w_e = \begin{cases} w_{max} & {}^{E}T_{d',c} = \mathbf{1} \\ w_p & \text{otherwise}\end{cases}",
+    latex=r"w_e = \begin{cases} w_{max} & {}^{E}T_{d',c} = \mathbf{1} \\ "
+    r"w_p & \text{otherwise}\end{cases}",
 )
 def release_on_arrival(motion: pin.SE3, w_p: float, w_max: float) -> dict[str, float]:
     """Place's gripper: open (drop the cube) once over the container, else keep the grip."""
@@ -107,7 +114,8 @@ def release_on_arrival(motion: pin.SE3, w_p: float, w_max: float) -> dict[str, f
 @transition_block(
     reads={"motion": "pose"},
     writes={"STATUS": "enum"},
-    latex=r"STATUS = \begin{cases} BUSY & {}^{E}T_{d',c} = \mathbf{1} \\ FREE & \text{otherwise}\end{cases}",
+    latex=r"STATUS = \begin{cases} BUSY & {}^{E}T_{d',c} = \mathbf{1} \\ "
+    r"FREE & \text{otherwise}\end{cases}",
 )
 def busy_on_arrival(motion: pin.SE3) -> dict[str, str]:
     """Pick's status: BUSY once the grasp pose is reached (the cube is taken)."""
@@ -117,7 +125,8 @@ def busy_on_arrival(motion: pin.SE3) -> dict[str, str]:
 @transition_block(
     reads={"motion": "pose"},
     writes={"STATUS": "enum"},
-    latex=r"STATUS = \begin{cases} FREE & {}^{E}T_{d',c} = \mathbf{1} \\ BUSY & \text{otherwise}\end{cases}",
+    latex=r"STATUS = \begin{cases} FREE & {}^{E}T_{d',c} = \mathbf{1} \\ "
+    r"BUSY & \text{otherwise}\end{cases}",
 )
 def free_on_arrival(motion: pin.SE3) -> dict[str, str]:
     """Place's status: FREE once the release pose is reached (the cube is dropped)."""

@@ -28,8 +28,12 @@ def hold() -> dict[str, np.ndarray]:
     return {"m_dp": np.zeros(6)}
 
 
-@transition_block(reads={"theta": "vector[6]"}, writes={"T_0E": "pose"}, params=("urdf",),
-                  latex=r"{}^{0}_{E}T_c = \mathcal{K}(\Theta_p)")
+@transition_block(
+    reads={"theta": "vector[6]"},
+    writes={"T_0E": "pose"},
+    params=("urdf",),
+    latex=r"{}^{0}_{E}T_c = \mathcal{K}(\Theta_p)",
+)
 def forward_kinematics(theta: np.ndarray, urdf: str | None = None) -> dict[str, pin.SE3]:
     """Gripper pose in frame 0 from joint positions (forward kinematics)."""
     return {"T_0E": arm_model(urdf).fk(theta)}
@@ -40,11 +44,16 @@ def forward_kinematics(theta: np.ndarray, urdf: str | None = None) -> dict[str, 
     writes={"theta_d": "vector[6]"},
     params=("iterations", "one_step_error", "damping", "urdf"),
     latex=r"\Theta_d = \mathcal{K}^{-1}\!\left(\mathcal{K}(\Theta_p)\,"
-          r"\exp\!\left(\tfrac{1}{n_d}\log {}^{E}T_{d',c}\right);\ \Theta_p\right)",
+    r"\exp\!\left(\tfrac{1}{n_d}\log {}^{E}T_{d',c}\right);\ \Theta_p\right)",
 )
 def inverse_kinematics_step(
-    motion: pin.SE3, n_d: int, theta_p: np.ndarray, iterations: int = 2, one_step_error: float = 0.005,
-    damping: float = 1e-9, urdf: str | None = None,
+    motion: pin.SE3,
+    n_d: int,
+    theta_p: np.ndarray,
+    iterations: int = 2,
+    one_step_error: float = 0.005,
+    damping: float = 1e-9,
+    urdf: str | None = None,
 ) -> dict[str, np.ndarray]:
     """Joint positions for this step's share of the relative motion, warm-started from Θ_p.
 
@@ -68,7 +77,9 @@ def inverse_kinematics_step(
     params=("gear_ratios",),
     latex=r"m_{d'} = G\,(\Theta_d - \Theta_p)",
 )
-def joints_to_motors(theta_d: np.ndarray, theta_p: np.ndarray, gear_ratios: list[float]) -> dict[str, np.ndarray]:
+def joints_to_motors(
+    theta_d: np.ndarray, theta_p: np.ndarray, gear_ratios: list[float]
+) -> dict[str, np.ndarray]:
     """Joint change to motor shaft increments (joint angle × gear ratio)."""
     return {"m_dp": (np.asarray(theta_d) - np.asarray(theta_p)) * _gears(gear_ratios)}
 
@@ -79,6 +90,8 @@ def joints_to_motors(theta_d: np.ndarray, theta_p: np.ndarray, gear_ratios: list
     params=("gear_ratios", "urdf"),
     latex=r"{}^{0}_{E}T_c = \mathcal{K}(G^{-1} m_c)",
 )
-def motors_to_pose(m: np.ndarray, gear_ratios: list[float], urdf: str | None = None) -> dict[str, pin.SE3]:
+def motors_to_pose(
+    m: np.ndarray, gear_ratios: list[float], urdf: str | None = None
+) -> dict[str, pin.SE3]:
     """Gripper pose from motor positions: motor to joint conversion, then forward kinematics."""
     return {"T_0E": arm_model(urdf).fk(np.asarray(m) / _gears(gear_ratios))}

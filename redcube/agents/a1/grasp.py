@@ -10,7 +10,6 @@ cube that slipped out while carried: the ways out of Pick and Place the seed lac
 
 from __future__ import annotations
 
-import numpy as np
 import pinocchio as pin
 
 from redcube.blocks import transition_block
@@ -30,7 +29,8 @@ def predict_gripper(X_0E: pin.SE3, u_prev: pin.SE3) -> dict[str, pin.SE3]:
 @transition_block(
     reads={"arrived": "bool", "closing": "bool", "w": "float", "k": "float", "w_max": "float"},
     writes={"w_e": "float", "closing_next": "bool"},
-    latex=r"w_e = \begin{cases} w - k & \text{arrived, or closing} \\ w_{max} & \text{otherwise}\end{cases}",
+    latex=r"w_e = \begin{cases} w - k & \text{arrived, or closing} \\ "
+    r"w_{max} & \text{otherwise}\end{cases}",
 )
 def grip(arrived: bool, closing: bool, w: float, k: float, w_max: float) -> dict[str, object]:
     """Pick's gripper: close on the cube (its width less the margin) from arrival on."""
@@ -39,16 +39,36 @@ def grip(arrived: bool, closing: bool, w: float, k: float, w_max: float) -> dict
 
 
 @transition_block(
-    reads={"closing": "bool", "w_c": "float", "w_c_prev": "float", "w": "float", "k": "float",
-           "t": "float", "t_p": "float", "X_0G": "pose", "n": "int"},
+    reads={
+        "closing": "bool",
+        "w_c": "float",
+        "w_c_prev": "float",
+        "w": "float",
+        "k": "float",
+        "t": "float",
+        "t_p": "float",
+        "X_0G": "pose",
+        "n": "int",
+    },
     writes={"STATUS": "enum", "give_up": "bool", "closing_after": "bool", "n_after": "int"},
     params=("stall_m", "empty_m", "lost_after_s", "x_max"),
     latex=r"STATUS = \begin{cases} BUSY & \text{closing} \wedge w_c \text{ stalled above } w - k \\"
-          r" FREE & \text{otherwise}\end{cases}",
+    r" FREE & \text{otherwise}\end{cases}",
 )
 def pick_status(
-    closing: bool, w_c: float, w_c_prev: float, w: float, k: float, t: float, t_p: float, X_0G: pin.SE3,
-    n: int, stall_m: float = 0.0003, empty_m: float = 0.002, lost_after_s: float = 1.0, x_max: float = 0.40,
+    closing: bool,
+    w_c: float,
+    w_c_prev: float,
+    w: float,
+    k: float,
+    t: float,
+    t_p: float,
+    X_0G: pin.SE3,
+    n: int,
+    stall_m: float = 0.0003,
+    empty_m: float = 0.002,
+    lost_after_s: float = 1.0,
+    x_max: float = 0.40,
 ) -> dict[str, object]:
     """BUSY once the closing fingers stall on the cube; give up when they close on nothing,
     when the cube has not been seen for `lost_after_s`, or when it passes `x_max` (frame 0)
@@ -64,17 +84,31 @@ def pick_status(
     else:
         status = "FREE"
         give_up = (t - t_p) > lost_after_s or float(X_0G.translation[0]) > x_max
-    return {"STATUS": status, "give_up": bool(give_up), "closing_after": bool(closing and not give_up),
-            "n_after": 0 if give_up else int(n)}
+    return {
+        "STATUS": status,
+        "give_up": bool(give_up),
+        "closing_after": bool(closing and not give_up),
+        "n_after": 0 if give_up else int(n),
+    }
 
 
 @transition_block(
-    reads={"arrived": "bool", "direct": "bool", "releasing": "bool", "w_p": "float", "w_max": "float"},
+    reads={
+        "arrived": "bool",
+        "direct": "bool",
+        "releasing": "bool",
+        "w_p": "float",
+        "w_max": "float",
+    },
     writes={"w_e": "float", "releasing_next": "bool"},
-    latex=r"w_e = \begin{cases} w_{max} & \text{arrived, or releasing} \\ w_p & \text{otherwise}\end{cases}",
+    latex=r"w_e = \begin{cases} w_{max} & \text{arrived, or releasing} \\ "
+    r"w_p & \text{otherwise}\end{cases}",
 )
-def release(arrived: bool, direct: bool, releasing: bool, w_p: float, w_max: float) -> dict[str, object]:
-    """Place's gripper: keep the grip until at the release pose itself (not a via point), then open."""
+def release(
+    arrived: bool, direct: bool, releasing: bool, w_p: float, w_max: float
+) -> dict[str, object]:
+    """Place's gripper: keep the grip until at the release pose itself (not a via point),
+    then open."""
     releasing_next = bool(releasing or (arrived and direct))
     return {"w_e": float(w_max) if releasing_next else float(w_p), "releasing_next": releasing_next}
 
@@ -83,10 +117,17 @@ def release(arrived: bool, direct: bool, releasing: bool, w_p: float, w_max: flo
     reads={"releasing": "bool", "w_c": "float", "w_p": "float", "w_max": "float"},
     writes={"STATUS": "enum", "slipped": "bool"},
     params=("open_m", "empty_m"),
-    latex=r"STATUS = \begin{cases} FREE & \text{released and open, or slipped} \\ BUSY & \text{otherwise}\end{cases}",
+    latex=r"STATUS = \begin{cases} FREE & \text{released and open, or slipped} \\ "
+    r"BUSY & \text{otherwise}\end{cases}",
 )
-def place_status(releasing: bool, w_c: float, w_p: float, w_max: float, open_m: float = 0.004,
-                 empty_m: float = 0.002) -> dict[str, object]:
+def place_status(
+    releasing: bool,
+    w_c: float,
+    w_p: float,
+    w_max: float,
+    open_m: float = 0.004,
+    empty_m: float = 0.002,
+) -> dict[str, object]:
     """FREE once the fingers are open over the container, or when the cube slipped out while
     carried (the fingers closed to the command with nothing between them)."""
     if releasing:
@@ -99,5 +140,3 @@ def place_status(releasing: bool, w_c: float, w_p: float, w_max: float, open_m: 
 def remember(motion: pin.SE3) -> dict[str, pin.SE3]:
     """The command just sent, kept for the next step's gripper prediction."""
     return {"u": pin.SE3(motion)}
-
-

@@ -8,11 +8,10 @@ between calls, which is safe because the interpreter is single-threaded.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-
-import math
 
 import eigenpy
 import numpy as np
@@ -53,8 +52,9 @@ class ArmModel:
         pin.forwardKinematics(self.model, self.data, q)
         return pin.SE3(pin.updateFramePlacement(self.model, self.data, self.tcp))
 
-    def ik_step(self, q: np.ndarray, target: pin.SE3 | None, damping: float,
-                relative: pin.SE3 | None = None) -> tuple[np.ndarray, float, pin.SE3]:
+    def ik_step(
+        self, q: np.ndarray, target: pin.SE3 | None, damping: float, relative: pin.SE3 | None = None
+    ) -> tuple[np.ndarray, float, pin.SE3]:
         """One damped-least-squares iteration towards `target`; new q, the error norm before
         it, and the target. With `relative` instead of a target, the target is X(q) · relative
         (one kinematics pass serves both).

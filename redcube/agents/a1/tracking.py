@@ -25,17 +25,48 @@ def _yaw(rotation: np.ndarray) -> float:
 
 
 @transition_block(
-    reads={"X_0C": "pose", "X_CG": "pose", "t_img": "float", "w": "float", "t": "float",
-           "p": "vector[3]", "v": "vector[3]", "t_p": "float", "w_f": "float", "n": "int", "closing": "bool"},
-    writes={"p_next": "vector[3]", "v_next": "vector[3]", "t_p_next": "float", "w_next": "float",
-            "n_next": "int", "X_0G": "pose", "X_CG_hat": "pose"},
+    reads={
+        "X_0C": "pose",
+        "X_CG": "pose",
+        "t_img": "float",
+        "w": "float",
+        "t": "float",
+        "p": "vector[3]",
+        "v": "vector[3]",
+        "t_p": "float",
+        "w_f": "float",
+        "n": "int",
+        "closing": "bool",
+    },
+    writes={
+        "p_next": "vector[3]",
+        "v_next": "vector[3]",
+        "t_p_next": "float",
+        "w_next": "float",
+        "n_next": "int",
+        "X_0G": "pose",
+        "X_CG_hat": "pose",
+    },
     params=("gain_v", "gate_m", "stale_s", "lead_s", "max_speed"),
     latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
 )
 def track_cube(
-    X_0C: pin.SE3, X_CG: pin.SE3, t_img: float, w: float, t: float, p: np.ndarray, v: np.ndarray,
-    t_p: float, w_f: float, n: int, closing: bool, gain_v: float = 0.3, gate_m: float = 0.03,
-    stale_s: float = 0.3, lead_s: float = 0.01, max_speed: float = 0.2,
+    X_0C: pin.SE3,
+    X_CG: pin.SE3,
+    t_img: float,
+    w: float,
+    t: float,
+    p: np.ndarray,
+    v: np.ndarray,
+    t_p: float,
+    w_f: float,
+    n: int,
+    closing: bool,
+    gain_v: float = 0.3,
+    gate_m: float = 0.03,
+    stale_s: float = 0.3,
+    lead_s: float = 0.01,
+    max_speed: float = 0.2,
 ) -> dict[str, object]:
     """Fold a new camera measurement into the cube's track and predict its pose now + lead.
 
@@ -69,14 +100,22 @@ def track_cube(
             w_next, n_next = w_f + (w - w_f) / min(n + 1, 10), n + 1
     position = p_next + v_next * (t + lead_s - t_next)
     X_0G = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, _yaw(X_0G_meas.rotation)), position)
-    return {"p_next": p_next, "v_next": v_next, "t_p_next": float(t_next), "w_next": float(w_next),
-            "n_next": int(n_next), "X_0G": X_0G, "X_CG_hat": X_0C.actInv(X_0G)}
+    return {
+        "p_next": p_next,
+        "v_next": v_next,
+        "t_p_next": float(t_next),
+        "w_next": float(w_next),
+        "n_next": int(n_next),
+        "X_0G": X_0G,
+        "X_CG_hat": X_0C.actInv(X_0G),
+    }
 
 
 @transition_block(
     reads={"X_current": "pose", "X_desired": "pose"},
     writes={"error": "pose"},
-    latex=r"{}^{E}T_{d,c} = \min_{k \in \{0..3\}} {}^{E}_{G}T_c\,R_z(k\tfrac{\pi}{2})\left({}^{E}_{G}T_d\right)^{-1}",
+    latex=r"{}^{E}T_{d,c} = \min_{k \in \{0..3\}} {}^{E}_{G}T_c\,"
+    r"R_z(k\tfrac{\pi}{2})\left({}^{E}_{G}T_d\right)^{-1}",
 )
 def pose_error_mod90(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE3]:
     """The seed's error, for a cube: of its four grasps (yaw modulo 90°), the nearest."""
@@ -98,7 +137,11 @@ def pose_error_mod90(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE
     latex=r"{}^{E}T_{a} = \mathrm{approach}\left({}^{E}T_{d,c}\right)",
 )
 def approach_from_above(
-    error: pin.SE3, X_0E: pin.SE3, hover_m: float = 0.10, slope: float = 2.0, yaw_slope_m_per_rad: float = 0.2,
+    error: pin.SE3,
+    X_0E: pin.SE3,
+    hover_m: float = 0.10,
+    slope: float = 2.0,
+    yaw_slope_m_per_rad: float = 0.2,
 ) -> dict[str, object]:
     """The grasp pose, raised while the gripper is not yet over the cube.
 
@@ -122,7 +165,9 @@ def approach_from_above(
     params=("safe_z", "near_m"),
     latex=r"{}^{E}T_{a} = \mathrm{lift}\left({}^{E}T_{d,c}\right)",
 )
-def lift_first(error: pin.SE3, X_0E: pin.SE3, safe_z: float = 0.30, near_m: float = 0.05) -> dict[str, object]:
+def lift_first(
+    error: pin.SE3, X_0E: pin.SE3, safe_z: float = 0.30, near_m: float = 0.05
+) -> dict[str, object]:
     """Go up to `safe_z` before travelling sideways (carrying a cube off the belt).
 
     While more than `near_m` from the target horizontally and below `safe_z`, the target
@@ -143,8 +188,16 @@ def lift_first(error: pin.SE3, X_0E: pin.SE3, safe_z: float = 0.30, near_m: floa
     latex=r"{}^{E}T_{d',c} = R\left({}^{E}T_{a}\right)\,\exp\left(\hat v\,\Delta t\right)",
 )
 def tracking_regulator(
-    error: pin.SE3, v: np.ndarray, X_0E: pin.SE3, aligned: bool, period_s: float = 0.01, max_step_m: float = 0.01,
-    max_step_rad: float = 0.03, tolerance_m: float = 0.002, tolerance_rad: float = 0.035, gain: float = 0.6,
+    error: pin.SE3,
+    v: np.ndarray,
+    X_0E: pin.SE3,
+    aligned: bool,
+    period_s: float = 0.01,
+    max_step_m: float = 0.01,
+    max_step_rad: float = 0.03,
+    tolerance_m: float = 0.002,
+    tolerance_rad: float = 0.035,
+    gain: float = 0.6,
 ) -> dict[str, object]:
     """The regulator R for a moving target: feedback on the error plus the belt's motion.
 
@@ -162,8 +215,11 @@ def tracking_regulator(
         step *= max_step_m / dist
     if angle > max_step_rad:
         rot *= max_step_rad / angle
-    arrived = bool(aligned and np.linalg.norm(error.translation) <= tolerance_m
-                   and np.linalg.norm(pin.log3(error.rotation)) <= tolerance_rad)
+    arrived = bool(
+        aligned
+        and np.linalg.norm(error.translation) <= tolerance_m
+        and np.linalg.norm(pin.log3(error.rotation)) <= tolerance_rad
+    )
     return {"motion": pin.SE3(pin.exp3(rot), step), "arrived": arrived}
 
 
@@ -178,7 +234,11 @@ def _wrap(angle: float) -> float:
     latex=r"{}^{E}T_{r} = \mathrm{around}\left({}^{E}T_{a}\right)",
 )
 def around_the_base(
-    target: pin.SE3, X_0E: pin.SE3, direct: bool, max_turn_rad: float = 0.35, r_min: float = 0.30,
+    target: pin.SE3,
+    X_0E: pin.SE3,
+    direct: bool,
+    max_turn_rad: float = 0.35,
+    r_min: float = 0.30,
     z_min: float = 0.25,
 ) -> dict[str, object]:
     """Long moves go round the arm's base on an arc instead of cutting across it.

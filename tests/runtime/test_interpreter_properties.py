@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -46,7 +47,7 @@ def small_specs(draw):
                 blocks:
                   - call: blocks_for_tests:pick_by_value
                     in: {{value: {source}}}
-                    params: {{values: [{', '.join(order)}]}}
+                    params: {{values: [{", ".join(order)}]}}
                   - call: blocks_for_tests:increment
                     in: {{value: n}}
                 set: {{mode: choice, n: next}}""")
@@ -55,11 +56,11 @@ def small_specs(draw):
         kind: control
         period_ms: {pc}
         memory:
-          mode: {{type: enum, values: [{', '.join(modes)}], init: {modes[0]}}}
+          mode: {{type: enum, values: [{", ".join(modes)}], init: {modes[0]}}}
           n: {{type: int, init: 0}}
         inputs:
           x: {{from: r.y}}
-        behaviours:{''.join(behaviours)}
+        behaviours:{"".join(behaviours)}
 """
     receptor = f"""
       r:
@@ -82,7 +83,11 @@ def small_specs(draw):
 """
     head = "redcube: 1\nname: generated\nagents:\n  a:\n    subsystems:"
     swapped = draw(st.booleans())
-    return head + (receptor + control if swapped else control + receptor), head + (control + receptor if swapped else receptor + control), terminals
+    return (
+        head + (receptor + control if swapped else control + receptor),
+        head + (control + receptor if swapped else receptor + control),
+        terminals,
+    )
 
 
 def _check_behaviour_loop(records: list[dict], terminals: dict) -> None:
@@ -92,7 +97,9 @@ def _check_behaviour_loop(records: list[dict], terminals: dict) -> None:
         if rec["selected"]:
             assert active is None, "a behaviour was selected while another was active"
             holding = [b for b, v in rec["conditions"].items() if v]
-            assert holding == [rec["behaviour"]], "selected without its initial condition holding alone"
+            assert holding == [rec["behaviour"]], (
+                "selected without its initial condition holding alone"
+            )
             active = rec["behaviour"]
         else:
             assert rec["behaviour"] == active, "the active behaviour changed without selection"
@@ -123,6 +130,7 @@ def test_generated_specs_follow_the_behaviour_loop_and_ignore_listing_order(case
 
 # -- a1's control subsystem with generated buffer histories ---------------------------------
 
+
 def _c1():
     result = check_spec(SPECS / "agent_a1.yaml")
     assert result.system is not None
@@ -141,48 +149,96 @@ def _pose(draw, scale=0.3):
 
 @st.composite
 def histories(draw):
+    """Steps of c1 with generated arrivals: gripper reports (pose, measured opening) and
+    camera measurements, some of them exactly at the grasp or release pose."""
     events = []
-    for _ in range(draw(st.integers(5, 40))):
-        X_0E = pin.SE3(pin.rpy.rpyToMatrix(np.pi, 0, 0), np.array([0.5, 0.0, 0.3])) * _pose(draw, 0.1)
+    for i in range(draw(st.integers(5, 60))):
+        X_0E = pin.SE3(pin.rpy.rpyToMatrix(np.pi, 0, 0), np.array([-0.2, 0.4, 0.2])) * _pose(
+            draw, 0.05
+        )
         kind = draw(st.sampled_from(["none", "gripper", "cube_far", "cube_at_grasp", "at_release"]))
-        small = pin.SE3(pin.rpy.rpyToMatrix(0, 0, draw(st.floats(-0.01, 0.01))),
-                        np.array(draw(st.lists(st.floats(-0.0005, 0.0005), min_size=3, max_size=3))))
+        small = pin.SE3(
+            pin.rpy.rpyToMatrix(0, 0, draw(st.floats(-0.01, 0.01))),
+            np.array(draw(st.lists(st.floats(-0.0005, 0.0005), min_size=3, max_size=3))),
+        )
         if kind == "at_release":
             X_0E = MEM["T_0_P"] * MEM["T_EP_d"].inverse() * small
-        events.append((kind, X_0E, small, draw(st.floats(0.03, 0.06))))
+        w = draw(st.floats(0.03, 0.06))
+        w_c = draw(st.sampled_from(["open", "on_cube", "empty"]))
+        events.append((kind, X_0E, small, w, w_c, i))
     return events
+
+
+def _opening(kind: str, w: float) -> float:
+    return {"open": MEM["w_max"], "on_cube": w, "empty": w - MEM["k"]}[kind]
 
 
 @SETTINGS
 @given(histories())
 def test_a1_status_changes_only_through_the_grasp_and_release_branches(events):
     runner = SubsystemRunner(C1, check_contracts=True)
-    runner.deliver("x_e", {"T_0E_c": events[0][1]})
-    for i, (kind, X_0E, small, w) in enumerate(events):
-        if kind != "none":
-            runner.deliver("x_e", {"T_0E_c": X_0E})
+    runner.deliver("x_e", {"T_0E_c": events[0][1], "w_c": MEM["w_max"]})
+    for kind, X_0E, small, w, w_c, i in events:
+        t = i * 0.01
+        runner.deliver("x_e", {"T_0E_c": X_0E, "w_c": _opening(w_c, w)})
         if kind == "cube_far":
-            runner.deliver("x_r", {"T_CG_c": MEM["T_0_C"].inverse() * X_0E * pin.SE3(np.eye(3), np.array([0.1, 0, 0.1])), "w": w})
+            far = MEM["T_0_C"].inverse() * X_0E * pin.SE3(np.eye(3), np.array([0.1, 0, 0.1]))
+            runner.deliver("x_r", {"T_CG_c": far, "w": w, "t_img": t})
         elif kind == "cube_at_grasp":
             X_CG = MEM["T_0_C"].inverse() * X_0E * small * MEM["T_EG_d"]
-            runner.deliver("x_r", {"T_CG_c": X_CG, "w": w})
+            runner.deliver("x_r", {"T_CG_c": X_CG, "w": w, "t_img": t})
         before = runner.memory["STATUS"]
-        result = runner.step(i * 0.01)
+        result = runner.step(t)
         runner.commit(result)
         after = runner.memory["STATUS"]
-        motion = result.writes["y_e"]["T_E_dpc"]
-        identity = np.array_equal(motion.homogeneous, np.eye(4))
+        command = result.writes["y_e"]
         if result.behaviour == "Idle":
             assert result.steps == 1 and result.ended
-            assert identity and result.memory is None
+            assert np.array_equal(command["T_E_dpc"].homogeneous, np.eye(4))
         if before == "FREE" and after == "BUSY":
-            assert result.behaviour == "Pick" and identity
-            assert result.writes["y_e"]["w_e"] < MEM["w_max"]
+            assert result.behaviour == "Pick" and command["w_e"] < MEM["w_max"]  # the grasp branch
         if before == "BUSY" and after == "FREE":
-            assert result.behaviour == "Place" and identity
-            assert result.writes["y_e"]["w_e"] == MEM["w_max"]
-        if result.behaviour in ("Pick", "Place") and not identity:
-            assert before == after
+            assert result.behaviour == "Place"
+            released = command["w_e"] == MEM["w_max"]
+            slipped = runner.inputs["x_e"]["w_c"] < runner.memory["w_p"] + 0.002
+            assert released or slipped  # the release branch, or the cube slipped out
+        if result.behaviour == "Pick" and after == "FREE" and result.ended:
+            assert runner.memory["give_up"]  # Pick ends without a grasp only by giving up
+
+
+def test_a1_scripted_cycle_goes_free_busy_free():
+    """The branches the property guards are really taken: grasp, then carry, then release."""
+    runner = SubsystemRunner(C1, check_contracts=True)
+    X_0E = pin.SE3(pin.rpy.rpyToMatrix(np.pi, 0, 0), np.array([-0.2, 0.4, 0.2]))
+    cube = MEM["T_0_C"].inverse() * X_0E * MEM["T_EG_d"]
+    steps = []
+
+    def step(t, w_c, measure=False):
+        runner.deliver(
+            "x_e", {"T_0E_c": X_0E if runner.memory["STATUS"] == "FREE" else where[0], "w_c": w_c}
+        )
+        if measure:
+            runner.deliver("x_r", {"T_CG_c": cube, "w": 0.05, "t_img": t})
+        result = runner.step(t)
+        runner.commit(result)
+        steps.append((result.behaviour, runner.memory["STATUS"], result.writes["y_e"]["w_e"]))
+
+    where = [X_0E]
+    step(0.00, 0.08, measure=True)  # at the grasp pose: close
+    assert steps[-1] == ("Pick", "FREE", pytest.approx(0.05 - MEM["k"]))
+    step(0.01, 0.05)  # the fingers reach the cube
+    step(0.02, 0.05)  # and stall on it: taken
+    assert steps[-1][:2] == ("Pick", "BUSY")
+    step(0.03, 0.05)  # far from the container: carry on, still gripping
+    assert steps[-1] == ("Place", "BUSY", pytest.approx(0.05 - MEM["k"]))
+    where[0] = MEM["T_0_P"] * MEM["T_EP_d"].inverse()
+    for i in range(10):  # over the container: once the command in flight has died down, open
+        step(0.04 + i * 0.01, 0.05)
+        if steps[-1][2] == MEM["w_max"]:
+            break
+    assert steps[-1] == ("Place", "BUSY", MEM["w_max"])
+    step(0.2, 0.079)  # open: the cube is dropped
+    assert steps[-1][:2] == ("Place", "FREE")
 
 
 def test_trace_lines_are_valid_json_and_flushed_before_the_end(tmp_path):
@@ -191,25 +247,3 @@ def test_trace_lines_are_valid_json_and_flushed_before_the_end(tmp_path):
     records, _ = run_trace(path, 500)
     assert records[0]["type"] == "header" and records[-1]["type"] == "end"
     assert all(isinstance(json.dumps(r), str) for r in records)
-
-
-def test_a1_scripted_cycle_goes_free_busy_free():
-    """The branches the property guards are really taken: grasp, then carry, then release."""
-    runner = SubsystemRunner(C1, check_contracts=True)
-    X_0E = pin.SE3(pin.rpy.rpyToMatrix(np.pi, 0, 0), np.array([0.5, 0.0, 0.3]))
-    runner.deliver("x_e", {"T_0E_c": X_0E})
-    runner.deliver("x_r", {"T_CG_c": MEM["T_0_C"].inverse() * X_0E * MEM["T_EG_d"], "w": 0.05})
-    seen = []
-    for i in range(3):
-        result = runner.step(i * 0.01)
-        runner.commit(result)
-        seen.append((result.behaviour, runner.memory["STATUS"]))
-        if i == 0:
-            assert abs(result.writes["y_e"]["w_e"] - (0.05 - MEM["k"])) < 1e-12
-    assert seen[0] == ("Pick", "BUSY")
-    assert seen[1] == ("Place", "BUSY")  # far from the container: carry on
-    runner.deliver("x_e", {"T_0E_c": MEM["T_0_P"] * MEM["T_EP_d"].inverse()})
-    result = runner.step(0.03)
-    runner.commit(result)
-    assert (result.behaviour, runner.memory["STATUS"]) == ("Place", "FREE")
-    assert result.writes["y_e"]["w_e"] == MEM["w_max"]
