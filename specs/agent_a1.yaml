@@ -178,6 +178,13 @@ agents:
             meaning: "the cube's width averaged over measurements"
             init: 0.0
             extension: "one noisy frame must not set the grip"
+          track_yaw:
+            type: float
+            unit: rad
+            symbol: "\\hat\\psi_G"
+            meaning: "the cube's yaw about frame 0's z, from the last accepted measurement"
+            init: 0.0
+            extension: "a measurement of a cube partly hidden by the gripper must not turn the grasp"
           track_n:
             type: int
             symbol: "\\hat n"
@@ -266,8 +273,9 @@ agents:
                     label: track the cube, predict it
                     extension: velocity estimate and prediction, see track_p
                     in: {X_0C: T_0_C, X_CG: x_r.T_CG_c, t_img: x_r.t_img, w: x_r.w, p: track_p, v: track_v,
-                         t_p: track_t, w_f: track_w, n: track_n}
-                    params: {gain_v: 0.3, gate_m: 0.03, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2}
+                         t_p: track_t, w_f: track_w, yaw_f: track_yaw, n: track_n}
+                    params: {belt_direction: [1, 0, 0], gain_v: 0.3, gate_m: 0.03, outlier_m: 0.0025,
+                             outlier_w_m: 0.002, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2}
                   - call: redcube.agents.a1.control:object_in_gripper
                     label: object in the gripper frame
                     in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}
@@ -304,7 +312,8 @@ agents:
                   - call: redcube.agents.a1.grasp:remember
                     label: command in flight
                 set: {STATUS: STATUS, w_p: w_e, give_up: give_up, closing: closing_after, releasing: {value: false},
-                      track_p: p_next, track_v: v_next, track_t: t_p_next, track_w: w_next, track_n: n_after,
+                      track_p: p_next, track_v: v_next, track_t: t_p_next, track_w: w_next, track_yaw: yaw_next,
+                      track_n: n_after,
                       w_c_prev: x_e.w_c, u_prev: u}
           Place:
             meaning: carry the cube over the container and drop it

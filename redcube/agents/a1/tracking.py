@@ -35,6 +35,7 @@ def _yaw(rotation: np.ndarray) -> float:
         "v": "vector[3]",
         "t_p": "float",
         "w_f": "float",
+        "yaw_f": "float",
         "n": "int",
         "closing": "bool",
     },
@@ -43,11 +44,13 @@ def _yaw(rotation: np.ndarray) -> float:
         "v_next": "vector[3]",
         "t_p_next": "float",
         "w_next": "float",
+        "yaw_next": "float",
         "n_next": "int",
         "X_0G": "pose",
         "X_CG_hat": "pose",
     },
-    params=("gain_v", "gate_m", "stale_s", "lead_s", "max_speed"),
+    params=("belt_direction", "gain_v", "gate_m", "outlier_m", "outlier_w_m", "stale_s", "lead_s",
+            "max_speed"),
     latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
 )
 def track_cube(
@@ -60,10 +63,14 @@ def track_cube(
     v: np.ndarray,
     t_p: float,
     w_f: float,
+    yaw_f: float,
     n: int,
     closing: bool,
+    belt_direction: tuple[float, float, float] = (1.0, 0.0, 0.0),
     gain_v: float = 0.3,
     gate_m: float = 0.03,
+    outlier_m: float = 0.0025,
+    outlier_w_m: float = 0.002,
     stale_s: float = 0.3,
     lead_s: float = 0.01,
     max_speed: float = 0.2,
@@ -74,43 +81,45 @@ def track_cube(
     latter standing in for the seed's `^C_G T_c` in the object-in-gripper block.
 
     A measurement is new when its image time is later than the track's. The first one starts
-    a track; one within `gate_m` of the prediction corrects the position and, filtered by
-    `gain_v`, the belt velocity; one farther is another cube (the receptor reports the next
-    one when the gripper hides this one) and is ignored, unless the track has had nothing
-    for `stale_s`. Once the gripper closes the track is coasted.
+    a track. Later ones are judged against the prediction: farther than `gate_m` is another
+    cube (ignored unless the track has had nothing for `stale_s`); once the track has three
+    measurements, one off by more than `outlier_m` in position or `outlier_w_m` in width is
+    a cube partly hidden by the arriving gripper, and ignored; the rest correct position,
+    width, yaw and — along the belt's known direction, filtered by `gain_v` — the speed.
+    Once the gripper closes the track is coasted.
     """
+    along = np.asarray(belt_direction, dtype=float)
+    along = along / np.linalg.norm(along)
     X_0G_meas = X_0C * X_CG
-    p_next, v_next, t_next, w_next, n_next = np.array(p), np.array(v), t_p, w_f, n
-    if t_img > t_p:
-        measured = X_0G_meas.translation
-        predicted = p + v * (t_img - t_p)
-        jump = float(np.linalg.norm(measured - predicted))
-        stale = (t_img - t_p) > stale_s
-        if n == 0 or (jump > gate_m and stale and not closing):
-            p_next, v_next, t_next, w_next, n_next = measured.copy(), np.zeros(3), t_img, w, 1
-        elif not closing and jump <= gate_m:
-            dt = t_img - t_p
-            raw_v = (measured - p) / dt if dt > 0 else v
-            raw_v[2] = 0.0
-            v_next = v + gain_v * (raw_v - v) if n > 1 else raw_v
-            speed = float(np.linalg.norm(v_next))
-            if speed > max_speed:
-                v_next *= max_speed / speed
-            p_next, t_next = measured.copy(), t_img
-            w_next, n_next = w_f + (w - w_f) / min(n + 1, 10), n + 1
+    state = (np.array(p), np.array(v), t_p, w_f, yaw_f, n)
+    if t_img > t_p and not closing:
+        state = _fold(state, X_0G_meas, t_img, w, along, gain_v, gate_m, outlier_m, outlier_w_m,
+                      stale_s, max_speed)
+    p_next, v_next, t_next, w_next, yaw_next, n_next = state
     position = p_next + v_next * (t + lead_s - t_next)
-    X_0G = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, _yaw(X_0G_meas.rotation)), position)
-    return {
-        "p_next": p_next,
-        "v_next": v_next,
-        "t_p_next": float(t_next),
-        "w_next": float(w_next),
-        "n_next": int(n_next),
-        "X_0G": X_0G,
-        "X_CG_hat": X_0C.actInv(X_0G),
-    }
+    X_0G = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw_next), position)
+    return {"p_next": p_next, "v_next": v_next, "t_p_next": float(t_next), "w_next": float(w_next),
+            "yaw_next": float(yaw_next), "n_next": int(n_next), "X_0G": X_0G,
+            "X_CG_hat": X_0C.actInv(X_0G)}
 
 
+def _fold(state: tuple, X_0G_meas: pin.SE3, t_img: float, w: float, along: np.ndarray, gain_v: float,
+          gate_m: float, outlier_m: float, outlier_w_m: float, stale_s: float, max_speed: float) -> tuple:
+    p, v, t_p, w_f, yaw_f, n = state
+    measured = X_0G_meas.translation.copy()
+    yaw = _yaw(X_0G_meas.rotation)
+    jump = float(np.linalg.norm(measured - (p + v * (t_img - t_p))))
+    if n == 0 or (jump > gate_m and (t_img - t_p) > stale_s):
+        return measured, np.zeros(3), t_img, w, yaw, 1
+    if jump > gate_m or (n >= 3 and (jump > outlier_m or abs(w - w_f) > outlier_w_m)):
+        return state
+    dt = t_img - t_p
+    speed = float(along @ (measured - p)) / dt if dt > 0 else float(along @ v)
+    speed = min(max(speed, -max_speed), max_speed)
+    raw_v = speed * along
+    v_next = v + gain_v * (raw_v - v) if n > 1 else raw_v
+    w_next = w_f + (w - w_f) / min(n + 1, 10)
+    return measured, v_next, t_img, w_next, yaw, n + 1
 @transition_block(
     reads={"X_current": "pose", "X_desired": "pose"},
     writes={"error": "pose"},
