@@ -213,17 +213,36 @@ def test_predict_gripper_adds_the_command_in_flight():
 def test_a_partly_hidden_cube_is_not_trusted_once_the_track_is_established():
     """The gripper arriving over the cube hides part of its top face: the measurement shifts
     by millimetres and shrinks; it must not bend the track (it once gave an 18 mm grasp)."""
-    base = dict(p=np.array([-0.3767, 0.4, 0.125]), v=np.array([0.094, 0, 0]), t_p=2.2, w_f=0.0422,
-                yaw_f=0.1, n=4)
-    shifted = track(X_CG=cube_in_camera(-0.3767, 0.4029, yaw=0.3), w=0.0384, t_img=2.24, t=2.25, **base)
+    base = dict(
+        p=np.array([-0.3767, 0.4, 0.125]),
+        v=np.array([0.094, 0, 0]),
+        t_p=2.2,
+        w_f=0.0422,
+        yaw_f=0.1,
+        n=4,
+    )
+    shifted = track(
+        X_CG=cube_in_camera(-0.3767, 0.4029, yaw=0.3), w=0.0384, t_img=2.24, t=2.25, **base
+    )
     assert shifted["n_next"] == 4 and shifted["t_p_next"] == 2.2 and shifted["yaw_next"] == 0.1
     np.testing.assert_allclose(shifted["v_next"], [0.094, 0, 0])
-    good = track(X_CG=cube_in_camera(-0.3729, 0.4001, yaw=0.11), w=0.0421, t_img=2.24, t=2.25, **base)
+    good = track(
+        X_CG=cube_in_camera(-0.3729, 0.4001, yaw=0.11), w=0.0421, t_img=2.24, t=2.25, **base
+    )
     assert good["n_next"] == 5 and good["yaw_next"] == pytest.approx(0.11)
 
 
 def test_the_speed_is_estimated_along_the_belt_only():
     first = track(X_CG=cube_in_camera(-0.3, 0.4))
-    second = track(X_CG=cube_in_camera(-0.296, 0.401), t_img=1.04, t=1.04, p=first["p_next"],
-                   v=first["v_next"], t_p=1.0, w_f=0.05, yaw_f=0.0, n=1)
+    second = track(
+        X_CG=cube_in_camera(-0.296, 0.401),
+        t_img=1.04,
+        t=1.04,
+        p=first["p_next"],
+        v=first["v_next"],
+        t_p=1.0,
+        w_f=0.05,
+        yaw_f=0.0,
+        n=1,
+    )
     np.testing.assert_allclose(second["v_next"], [0.1, 0.0, 0.0], atol=1e-9)

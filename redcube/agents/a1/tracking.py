@@ -49,8 +49,16 @@ def _yaw(rotation: np.ndarray) -> float:
         "X_0G": "pose",
         "X_CG_hat": "pose",
     },
-    params=("belt_direction", "gain_v", "gate_m", "outlier_m", "outlier_w_m", "stale_s", "lead_s",
-            "max_speed"),
+    params=(
+        "belt_direction",
+        "gain_v",
+        "gate_m",
+        "outlier_m",
+        "outlier_w_m",
+        "stale_s",
+        "lead_s",
+        "max_speed",
+    ),
     latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
 )
 def track_cube(
@@ -93,18 +101,47 @@ def track_cube(
     X_0G_meas = X_0C * X_CG
     state = (np.array(p), np.array(v), t_p, w_f, yaw_f, n)
     if t_img > t_p and not closing:
-        state = _fold(state, X_0G_meas, t_img, w, along, gain_v, gate_m, outlier_m, outlier_w_m,
-                      stale_s, max_speed)
+        state = _fold(
+            state,
+            X_0G_meas,
+            t_img,
+            w,
+            along,
+            gain_v,
+            gate_m,
+            outlier_m,
+            outlier_w_m,
+            stale_s,
+            max_speed,
+        )
     p_next, v_next, t_next, w_next, yaw_next, n_next = state
     position = p_next + v_next * (t + lead_s - t_next)
     X_0G = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw_next), position)
-    return {"p_next": p_next, "v_next": v_next, "t_p_next": float(t_next), "w_next": float(w_next),
-            "yaw_next": float(yaw_next), "n_next": int(n_next), "X_0G": X_0G,
-            "X_CG_hat": X_0C.actInv(X_0G)}
+    return {
+        "p_next": p_next,
+        "v_next": v_next,
+        "t_p_next": float(t_next),
+        "w_next": float(w_next),
+        "yaw_next": float(yaw_next),
+        "n_next": int(n_next),
+        "X_0G": X_0G,
+        "X_CG_hat": X_0C.actInv(X_0G),
+    }
 
 
-def _fold(state: tuple, X_0G_meas: pin.SE3, t_img: float, w: float, along: np.ndarray, gain_v: float,
-          gate_m: float, outlier_m: float, outlier_w_m: float, stale_s: float, max_speed: float) -> tuple:
+def _fold(
+    state: tuple,
+    X_0G_meas: pin.SE3,
+    t_img: float,
+    w: float,
+    along: np.ndarray,
+    gain_v: float,
+    gate_m: float,
+    outlier_m: float,
+    outlier_w_m: float,
+    stale_s: float,
+    max_speed: float,
+) -> tuple:
     p, v, t_p, w_f, yaw_f, n = state
     measured = X_0G_meas.translation.copy()
     yaw = _yaw(X_0G_meas.rotation)
@@ -120,6 +157,8 @@ def _fold(state: tuple, X_0G_meas: pin.SE3, t_img: float, w: float, along: np.nd
     v_next = v + gain_v * (raw_v - v) if n > 1 else raw_v
     w_next = w_f + (w - w_f) / min(n + 1, 10)
     return measured, v_next, t_img, w_next, yaw, n + 1
+
+
 @transition_block(
     reads={"X_current": "pose", "X_desired": "pose"},
     writes={"error": "pose"},
