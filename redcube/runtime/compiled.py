@@ -47,12 +47,22 @@ class StepResult:
     atoms: str | None = None
 
 
+class _Unwritten(Exception):
+    """A block input read a buffer never written (raised inside a step, reported once)."""
+
+    def __init__(self, key: KeyError, where: str) -> None:
+        super().__init__(where)
+        self.key = key
+        self.where = where
+
+
 class _Block:
-    __slots__ = ("use", "fn", "args", "outputs", "where")
+    __slots__ = ("use", "fn", "args", "outputs", "where", "params")
 
     def __init__(self, use: ir.BlockUse, behaviour: str, sub: str) -> None:
         self.use = use
         self.fn = use.fn
+        self.params = dict(use.params)
         self.args = [(port, getter(ref), ref) for port, ref in use.inputs.items()]
         self.outputs = list(use.outputs.items())
         self.where = f"block '{use.id}' ({use.call}) of {sub}.{behaviour}"
@@ -204,34 +214,33 @@ class SubsystemRunner:
     def _transition(
         self, tr: _Transition, ctx: Ctx, behaviour: _Behaviour
     ) -> dict[str, Any] | None:
-        what = f"the transition function to {tr.target}"
-        if (
-            tr.when is not None
-            and not tr.when_after
-            and not self._read(tr.when, ctx, behaviour, what)
-        ):
-            return None
-        for block in tr.blocks:
-            self._call(block, ctx, behaviour)
-        if tr.when is not None and tr.when_after and not self._read(tr.when, ctx, behaviour, what):
-            return None
-        values = {f: self._read(src, ctx, behaviour, what) for f, src in tr.assigns}
+        # The hot path of every step: reads go straight to the getters; a KeyError (a
+        # buffer never written) is turned into a located RunError only when it happens.
+        try:
+            if tr.when is not None and not tr.when_after and not tr.when(ctx):
+                return None
+            for block in tr.blocks:
+                self._call(block, ctx, behaviour)
+            if tr.when is not None and tr.when_after and not tr.when(ctx):
+                return None
+            values = {f: src(ctx) for f, src in tr.assigns}
+        except _Unwritten as exc:
+            raise self._unwritten(exc.key, behaviour.name, exc.where) from None
+        except KeyError as exc:
+            raise self._unwritten(
+                exc, behaviour.name, f"the transition function to {tr.target}"
+            ) from None
         if self.check:
             self._check_assigns(tr, values, behaviour.name)
         return values
-
-    def _read(self, get: Getter, ctx: Ctx, behaviour: _Behaviour, what: str) -> Any:
-        try:
-            return get(ctx)
-        except KeyError as exc:
-            raise self._unwritten(exc, behaviour.name, what) from None
 
     def _call(self, block: _Block, ctx: Ctx, behaviour: _Behaviour) -> None:
         try:
             kwargs = {port: get(ctx) for port, get, _ in block.args}
         except KeyError as exc:
-            raise self._unwritten(exc, behaviour.name, block.where) from None
-        kwargs.update(block.use.params)
+            raise _Unwritten(exc, block.where) from None
+        if block.params:
+            kwargs.update(block.params)
         try:
             result = block.fn(**kwargs)
         except RunError:
