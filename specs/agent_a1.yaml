@@ -111,7 +111,7 @@ agents:
           T_EP_d:
             type: pose
             symbol: "{}^{E}_{P}T_d"
-            meaning: desired pose of the container relative to the gripper (the release pose, 0.25 m above its bottom)
+            meaning: "desired pose of the container relative to the gripper (the release pose: the cube's centre 0.25 m above its bottom)"
             init: {xyz: [0.0, 0.0, 0.25], rpy_deg: [180, 0, 0]}
           k:
             type: float
@@ -345,7 +345,7 @@ agents:
                     label: regulator R
                     extension: the seed leaves R open; it limits the tip to 1 cm per step and returns the identity within a tolerance
                     in: {error: routed}
-                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.005, tolerance_rad: 0.05, gain: 0.7}
+                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002, tolerance_rad: 0.035, gain: 0.7}
                   - call: redcube.agents.a1.grasp:release
                     label: gripper
                     in: {direct: direct_next}

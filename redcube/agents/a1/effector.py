@@ -15,6 +15,13 @@ from redcube.agents.a1.kinematics import arm_model
 from redcube.blocks import transition_block
 
 
+def _is_identity(motion: pin.SE3) -> bool:
+    return not motion.translation.any() and np.array_equal(motion.rotation, _EYE3)
+
+
+_EYE3 = np.eye(3)
+
+
 def _gears(gear_ratios: list[float]) -> np.ndarray:
     gears = np.asarray(gear_ratios, dtype=float)
     if gears.shape != (6,) or not gears.all():
@@ -61,6 +68,8 @@ def inverse_kinematics_step(
     `one_step_error` (a twist norm): a share of at most 1 mm and a few mrad from a warm start
     converges in one, leaving an error of the order of its square.
     """
+    if _is_identity(motion):
+        return {"theta_d": theta_p}  # no motion: nothing to solve (c1's Idle sends this)
     arm = arm_model(urdf)
     share = pin.exp6(pin.log6(motion) * (1.0 / max(n_d, 1)))
     q, err, target = arm.ik_step(theta_p, None, damping, relative=share)

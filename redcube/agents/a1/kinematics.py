@@ -75,19 +75,18 @@ class ArmModel:
             err = pin.log6(current.actInv(target)).vector
         JJt = J @ J.T
         if damping:
-            JJt += damping * _EYE6
+            JJt.flat[::7] += damping  # the diagonal, without a temporary matrix
         ldlt = eigenpy.LDLT(JJt)
         w2 = math.prod(ldlt.vectorD().tolist())
         if w2 < SINGULAR_W * SINGULAR_W:
             w = math.sqrt(max(w2, 0.0))
-            JJt += (SINGULAR_DAMPING * (1.0 - w / SINGULAR_W) ** 2) * _EYE6
+            JJt.flat[::7] += SINGULAR_DAMPING * (1.0 - w / SINGULAR_W) ** 2
             ldlt = eigenpy.LDLT(JJt)
         q_next = q + J.T @ ldlt.solve(err).ravel()
         np.minimum(np.maximum(q_next, self.lower, out=q_next), self.upper, out=q_next)
         return q_next, math.sqrt(float(err @ err)), target
 
 
-_EYE6 = np.eye(6)
 SINGULAR_W = 0.01
 """Manipulability below which the damping grows (the home pose has about 0.08)."""
 SINGULAR_DAMPING = 1e-3
