@@ -1,10 +1,13 @@
+# ruff: noqa: E501  (a benchmark's report lines read better unwrapped)
 """The reference agent's speed against the plant alone, side by side in one run.
 
-Plant alone: the conveyor cell stepped at 1 kHz with a camera frame every 40 ms and the
-arm holding its home pose (what the plant must do whatever the agent). End to end:
+Plant alone: `benchmarks/plant.py`'s own real-time factor — the cell stepped at 1 kHz with
+a camera frame every 40 ms, the arm holding its home pose (what the plant must do whatever
+the agent). End to end:
 `specs/agent_a1.yaml` run by the interpreter against the same cell, scenario and seed for
 the same simulated time. The two alternate, round after round, so drift in the machine's
-speed hits both; the figure to judge is the ratio of their real-time factors. Also printed:
+speed hits both; the figure to judge is the ratio of their real-time factors, in CPU time
+of the process (which other programs do not inflate) and in wall time. Also printed:
 each subsystem's p50 / p99 / max step compute (the receptor's excludes the rendering, which
 is the plant's) against the budgets: e1_1 p99 <= 0.2 ms, c1 p99 <= 1 ms, r1_1 p99 <= 8 ms.
 
@@ -14,52 +17,42 @@ Run: python benchmarks/end_to_end.py [--seconds 20] [--rounds 3] [--scenario FIL
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import statistics
 import time
 from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 BUDGET_P99_MS = {"e1_1": 0.2, "c1": 1.0, "r1_1": 8.0}
 
 
-def plant_alone(seconds: float, scenario: Path, seed: int) -> float:
-    """Real-time factor of the cell alone: physics at 1 kHz, camera at 25 Hz."""
-    from redcube.plant import CellConfig, ConveyorCell, load_scenario
-    from redcube.runtime.plants import cell_params
-    from redcube.spec.load import load_spec
-
-    config = CellConfig.model_validate(cell_params(load_spec(ROOT / "specs" / "agent_a1.yaml")))
-    cell = ConveyorCell(config, load_scenario(scenario), seed=seed)
-    hold = np.zeros(6)
-    ticks = int(seconds * 1000)
-    start = time.perf_counter()
-    for tick in range(ticks):
-        if tick % 40 == 0:
-            cell.read_camera()
-        cell.read_effector()
-        cell.apply_effector(hold, 0.08)
-        cell.step()
-    wall = time.perf_counter() - start
-    cell.close()
-    return seconds / wall
+def plant_alone(seconds: float) -> tuple[float, float]:
+    """benchmarks/plant.py's own figure: (CPU, wall) real-time factor of the cell alone."""
+    spec = importlib.util.spec_from_file_location("plant_benchmark", ROOT / "benchmarks" / "plant.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    cpu, wall, _ = module.real_time_factor(seconds, 640, 480)
+    return cpu, wall
 
 
-def end_to_end(seconds: float, scenario: Path, seed: int) -> tuple[float, dict]:
+def end_to_end(seconds: float, scenario: Path, seed: int) -> tuple[float, float, dict]:
+    """(CPU, wall) real-time factor of the agent run against the cell, and its report."""
     from redcube.runtime.session import RunOptions, run_system
     from redcube.spec.load import load_spec
 
     system = load_spec(ROOT / "specs" / "agent_a1.yaml")
+    c0, w0 = time.process_time(), time.perf_counter()
     result = run_system(system, RunOptions(seed=seed, duration_s=seconds, scenario=scenario))
-    return result.report["real_time_factor"], result.report
+    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+    return seconds / cpu, seconds / wall, result.report
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=0, help="0: the cubes of plant.py's default scenario")
     parser.add_argument(
         "--scenario", type=Path, default=ROOT / "specs" / "scenarios" / "default.yaml"
     )
