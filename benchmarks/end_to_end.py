@@ -57,27 +57,25 @@ def main() -> None:
         "--scenario", type=Path, default=ROOT / "specs" / "scenarios" / "default.yaml"
     )
     args = parser.parse_args()
-    alone, e2e, ratios, reports = [], [], [], []
+    rows: dict[str, list[float]] = {}
+    reports = []
     for _ in range(args.rounds):
-        a = plant_alone(args.seconds, args.scenario, args.seed)
-        b, report = end_to_end(args.seconds, args.scenario, args.seed)
-        alone.append(a)
-        e2e.append(b)
-        ratios.append(b / a)
+        a_cpu, a_wall = plant_alone(args.seconds)
+        b_cpu, b_wall, report = end_to_end(args.seconds, args.scenario, args.seed)
+        for key, value in (("alone_cpu", a_cpu), ("alone_wall", a_wall), ("e2e_cpu", b_cpu),
+                           ("e2e_wall", b_wall), ("ratio_cpu", b_cpu / a_cpu),
+                           ("ratio_wall", b_wall / a_wall)):
+            rows.setdefault(key, []).append(value)
         reports.append(report)
+
+    def show(key: str) -> str:
+        v = rows[key]
+        return f"median {statistics.median(v):.3f} (min {min(v):.3f}, max {max(v):.3f})"
+
     print(f"{args.seconds:g} s simulated, seed {args.seed}, {args.rounds} alternating rounds")
-    print(
-        f"plant alone  real-time factor: median {statistics.median(alone):.3f} "
-        f"(min {min(alone):.3f}, max {max(alone):.3f})"
-    )
-    print(
-        f"end to end   real-time factor: median {statistics.median(e2e):.3f} "
-        f"(min {min(e2e):.3f}, max {max(e2e):.3f})"
-    )
-    print(
-        f"ratio end-to-end / plant alone: median {statistics.median(ratios):.3f} "
-        f"(min {min(ratios):.3f}, max {max(ratios):.3f}); goal >= 0.80"
-    )
+    print(f"plant alone (benchmarks/plant.py) real-time factor: CPU {show('alone_cpu')}; wall {show('alone_wall')}")
+    print(f"end to end                        real-time factor: CPU {show('e2e_cpu')}; wall {show('e2e_wall')}")
+    print(f"ratio end-to-end / plant alone: CPU {show('ratio_cpu')}; wall {show('ratio_wall')}; goal >= 0.80")
     for name, budget in BUDGET_P99_MS.items():
         p50 = statistics.median(r["subsystems"][name]["compute_ms"]["p50"] for r in reports)
         p99 = statistics.median(r["subsystems"][name]["compute_ms"]["p99"] for r in reports)
