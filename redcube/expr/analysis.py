@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from redcube.expr.bound import _OPS, Lit, Var
-from redcube.expr.parse import And, Cmp, New, Node, Not, Or
+from redcube.expr.parse import And, Cmp, New, Node, Not, Or, walk
 
 MAX_ASSIGNMENTS = 1 << 16
 
@@ -45,18 +45,6 @@ class Atom:
         return f"{self.label} = {value_text(value)}"
 
 
-def _walk(node: Node) -> Iterator[Node]:
-    yield node
-    if isinstance(node, Not):
-        yield from _walk(node.operand)
-    elif isinstance(node, (And, Or)):
-        for p in node.operands:
-            yield from _walk(p)
-    elif isinstance(node, Cmp):
-        yield from _walk(node.left)
-        yield from _walk(node.right)
-
-
 def _is_opaque(cmp: Cmp) -> bool:
     """Whether `cmp` compares two numeric names (decided by a pair atom, not by values)."""
     return (
@@ -77,7 +65,7 @@ def atoms_of(nodes: Sequence[Node], fixed: Mapping[str, Any] | None = None) -> l
     thresholds: dict[str, set[float]] = {}
     numeric: dict[str, bool] = {}
     for root in nodes:
-        for n in _walk(root):
+        for n in walk(root):
             if isinstance(n, New):
                 found.setdefault(("new", n.buffer), Atom(("new", n.buffer), (False, True)))
             elif isinstance(n, Cmp) and _is_opaque(n):

@@ -15,7 +15,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from redcube.expr.parse import And, Cmp, Const, ExprError, Name, New, Node, Not, Or
+from redcube.expr.parse import And, Cmp, Const, ExprError, Name, New, Node, Not, Or, walk
 from redcube.spec.types import ValueType
 
 BUILTINS: dict[str, ValueType] = {
@@ -284,39 +284,9 @@ def compile_predicate(node: Node) -> Callable[[Any], bool]:
 
 def refs_of(node: Node) -> list[Ref]:
     """Every Ref a bound predicate reads, in order of appearance."""
-    out: list[Ref] = []
-
-    def walk(n: Node) -> None:
-        if isinstance(n, Var):
-            out.append(n.ref)
-        elif isinstance(n, Not):
-            walk(n.operand)
-        elif isinstance(n, (And, Or)):
-            for p in n.operands:
-                walk(p)
-        elif isinstance(n, Cmp):
-            walk(n.left)
-            walk(n.right)
-
-    walk(node)
-    return out
+    return [n.ref for n in walk(node) if isinstance(n, Var)]
 
 
 def buffers_tested(node: Node) -> list[str]:
     """Input buffers whose freshness a predicate tests with new()."""
-    out: list[str] = []
-
-    def walk(n: Node) -> None:
-        if isinstance(n, New):
-            out.append(n.buffer)
-        elif isinstance(n, Not):
-            walk(n.operand)
-        elif isinstance(n, (And, Or)):
-            for p in n.operands:
-                walk(p)
-        elif isinstance(n, Cmp):
-            walk(n.left)
-            walk(n.right)
-
-    walk(node)
-    return out
+    return [n.buffer for n in walk(node) if isinstance(n, New)]

@@ -11,6 +11,7 @@ unresolved until `redcube.expr.scope` binds them against a subsystem's declarati
 from __future__ import annotations
 
 import ast
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 MAX_LENGTH = 2000
@@ -73,6 +74,19 @@ class Cmp(Node):
     op: str  # one of == != < <= > >=
     left: Node
     right: Node
+
+
+def walk(node: Node) -> Iterator[Node]:
+    """Every node of a predicate tree, parents before children, left to right."""
+    yield node
+    if isinstance(node, Not):
+        yield from walk(node.operand)
+    elif isinstance(node, (And, Or)):
+        for part in node.operands:
+            yield from walk(part)
+    elif isinstance(node, Cmp):
+        yield from walk(node.left)
+        yield from walk(node.right)
 
 
 _CMP = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">="}
