@@ -743,17 +743,32 @@ class BehaviourBuilder:
             self.b.doc.locate(path),
         )
 
-    def block_inputs(self, bm: BlockModel, decl: Any, path: P) -> dict[str, Ref] | None:
-        wiring = dict(bm.in_ or {})
+    def no_undeclared(
+        self,
+        bm: BlockModel,
+        path: P,
+        key: str,
+        given: Mapping[str, Any],
+        declared: Mapping[str, Any],
+        verb: str,
+        listing: str,
+    ) -> bool:
+        """Report every name under `key` that the block does not declare; True when none."""
         ok = True
-        for extra in sorted(set(wiring) - set(decl.reads)):
+        for extra in sorted(set(given) - set(declared)):
             self.b.error(
-                path + ("in", extra),
-                f"block '{bm.call}' reads no '{extra}'",
+                path + (key, extra),
+                f"block '{bm.call}' {verb} '{extra}'",
                 key=True,
-                hint=did_you_mean(extra, decl.reads) or f"it reads: {', '.join(decl.reads)}",
+                hint=did_you_mean(extra, declared)
+                or (f"{listing}: {', '.join(declared)}" if declared else "it takes none"),
             )
             ok = False
+        return ok
+
+    def block_inputs(self, bm: BlockModel, decl: Any, path: P) -> dict[str, Ref] | None:
+        wiring = dict(bm.in_ or {})
+        ok = self.no_undeclared(bm, path, "in", wiring, decl.reads, "reads no", "it reads")
         inputs = {}
         for port, ptype in decl.reads.items():
             if port not in wiring and not self.defined(port):
@@ -779,18 +794,9 @@ class BehaviourBuilder:
         import inspect
 
         given = dict(bm.params or {})
-        ok = True
-        for extra in sorted(set(given) - set(decl.params)):
-            self.b.error(
-                path + ("params", extra),
-                f"block '{bm.call}' has no parameter '{extra}'",
-                key=True,
-                hint=did_you_mean(extra, decl.params)
-                or (
-                    f"its parameters: {', '.join(decl.params)}" if decl.params else "it takes none"
-                ),
-            )
-            ok = False
+        ok = self.no_undeclared(
+            bm, path, "params", given, decl.params, "has no parameter", "its parameters"
+        )
         for name, default in decl.params.items():
             if name not in given:
                 if default is inspect.Parameter.empty:
@@ -804,15 +810,7 @@ class BehaviourBuilder:
         self, bm: BlockModel, decl: Any, path: P, block_id: str
     ) -> dict[str, str] | None:
         renames = dict(bm.out or {})
-        ok = True
-        for extra in sorted(set(renames) - set(decl.writes)):
-            self.b.error(
-                path + ("out", extra),
-                f"block '{bm.call}' writes no '{extra}'",
-                key=True,
-                hint=did_you_mean(extra, decl.writes) or f"it writes: {', '.join(decl.writes)}",
-            )
-            ok = False
+        ok = self.no_undeclared(bm, path, "out", renames, decl.writes, "writes no", "it writes")
         outputs = {}
         for port, ptype in decl.writes.items():
             local = renames.get(port, port)
