@@ -8,7 +8,13 @@ from typing import Annotated
 
 import typer
 
-from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, fail, out, print_diagnostics
+from redcube.cli.common import (
+    EXIT_INVALID,
+    fail,
+    finish_export,
+    out,
+    print_diagnostics,
+)
 from redcube.export.diagrams import VIEWS, ExportError, diagrams, write_diagrams
 from redcube.spec.load import check_spec
 
@@ -34,8 +40,9 @@ def diagram(
     spec: Annotated[Path, typer.Argument(help="The spec file to draw.", metavar="SPEC")],
     view: Annotated[View, typer.Option("--view", help="Which diagrams.")] = View.all,
     fmt: Annotated[Format, typer.Option("--format", "-f", help=FORMAT_HELP)] = Format.dot,
-    out_dir: Annotated[Path, typer.Option("--out", "-o", help="Folder to write into.",
-                                          metavar="DIR")] = Path("diagrams"),
+    out_dir: Annotated[
+        Path, typer.Option("--out", "-o", help="Folder to write into.", metavar="DIR")
+    ] = Path("diagrams"),
 ) -> None:
     """Write one diagram file per view and subsystem/behaviour; print their paths.
 
@@ -53,12 +60,4 @@ def diagram(
         raise fail(str(exc)) from None
     for path in written.paths:
         out.print(str(path), markup=False)
-    for warning in written.warnings:
-        err.print(f"warning: {warning}", markup=False)
-    print_diagnostics(result.diagnostics)
-    if not result.ok:
-        n = len(result.errors)
-        err.print(f"{spec}: invalid ({n} error{'s' * (n != 1)}); the diagrams show the parts "
-                  "that are valid", markup=False)
-        raise typer.Exit(EXIT_INVALID)
-    raise typer.Exit(EXIT_OK)
+    raise finish_export(result, spec, written.warnings, "the diagrams show")

@@ -9,7 +9,13 @@ from typing import Annotated
 
 import typer
 
-from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, fail, out, print_diagnostics
+from redcube.cli.common import (
+    EXIT_INVALID,
+    fail,
+    finish_export,
+    out,
+    print_diagnostics,
+)
 from redcube.export.diagrams import ExportError
 from redcube.export.docs import write_docs
 from redcube.spec.load import check_spec
@@ -25,10 +31,13 @@ OUTPUT_HELP = "Write here (figures go to NAME_figures/ beside it); default: prin
 
 def docs(
     spec: Annotated[Path, typer.Argument(help="The spec file to describe.", metavar="SPEC")],
-    output: Annotated[Path | None, typer.Option("--output", "-o", help=OUTPUT_HELP,
-                                                metavar="FILE")] = None,
-    fmt: Annotated[DocFormat, typer.Option("--format", help="md (Markdown with LaTeX math) "
-                                           "or latex (a whole document).")] = DocFormat.md,
+    output: Annotated[
+        Path | None, typer.Option("--output", "-o", help=OUTPUT_HELP, metavar="FILE")
+    ] = None,
+    fmt: Annotated[
+        DocFormat,
+        typer.Option("--format", help="md (Markdown with LaTeX math) or latex (a whole document)."),
+    ] = DocFormat.md,
 ) -> None:
     """Write the formal description: structure, memory and buffers, FSMs, conditions,
     transition functions with their DFDs, and the time steps.
@@ -51,12 +60,4 @@ def docs(
         figures = [p for p in written.paths if p != output]
         if figures:
             out.print(f"{figures[0].parent}{os.sep} ({len(figures)} figure files)", markup=False)
-    for warning in written.warnings:
-        err.print(f"warning: {warning}", markup=False)
-    print_diagnostics(result.diagnostics)
-    if not result.ok:
-        n = len(result.errors)
-        err.print(f"{spec}: invalid ({n} error{'s' * (n != 1)}); the description covers the "
-                  "parts that are valid", markup=False)
-        raise typer.Exit(EXIT_INVALID)
-    raise typer.Exit(EXIT_OK)
+    raise finish_export(result, spec, written.warnings, "the description covers")
