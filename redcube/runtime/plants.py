@@ -177,6 +177,4 @@ def make_conveyor_cell(system: ir.System, options: RunOptions) -> tuple[CellPlan
             ]
         ) from None
     cell = ConveyorCell(config, scenario, seed=options.seed, gui=options.gui)
-    if options.duration_s is not None:
-        pass  # the interpreter stops at the duration; the cell keeps its own cap
     return CellPlant(cell, system, options.video), cell.seed

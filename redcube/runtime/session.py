@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from redcube import __version__
-from redcube.errors import Diagnostic, Location, RunError, SpecError
+from redcube.errors import Diagnostic, Location, SpecError
 from redcube.runtime.engine import Interpreter, Plant, RunOutcome
 from redcube.runtime.trace import TraceWriter
 from redcube.runtime.values import to_json
@@ -181,4 +181,4 @@ def build_report(
     return report
 
 
-__all__ = ["RunError", "RunOptions", "RunResult", "run_system"]
+__all__ = ["RunOptions", "RunResult", "run_system"]
