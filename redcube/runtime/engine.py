@@ -204,7 +204,3 @@ class Interpreter:
 
     def timing(self) -> dict[str, dict[str, Any]]:
         return {name: t.summary() for name, t in self.times.items()}
-
-    def behaviour_counts(self) -> dict[str, dict[str, int]]:
-        """How many times each behaviour of each subsystem was selected."""
-        return {name: dict(r.selections) for name, r in self.runners.items()}

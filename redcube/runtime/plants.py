@@ -90,7 +90,6 @@ class CellPlant:
         )
         self.cap_ms = cell.cap_tick * cell.dt_ms
         self.video = None
-        self._last_frame: np.ndarray | None = None
         if video is not None:
             from redcube.runtime.video import VideoWriter
 

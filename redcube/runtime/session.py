@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -36,7 +36,6 @@ class RunOptions:
 class RunResult:
     outcome: RunOutcome
     report: dict[str, Any]
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def writable(path: Path | None, what: str) -> None:

@@ -219,11 +219,11 @@ def time_facts(system: ir.System) -> Iterator[str]:
 
 
 def _period(system: ir.System, name: str) -> int | None:
-    for s in system.subsystems():
-        if s.name == name:
-            return s.period_ms
-    d = system.devices.get(name)
-    return d.period_ms if d else None
+    try:
+        return system.subsystem(name).period_ms
+    except KeyError:
+        d = system.devices.get(name)
+        return d.period_ms if d else None
 
 
 def _length(value: float, unit: str) -> str:

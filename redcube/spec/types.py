@@ -118,14 +118,6 @@ def pose_from_yaml(data: Any) -> pin.SE3:
     return pin.SE3(rot, xyz)
 
 
-def pose_to_yaml(pose: pin.SE3) -> dict[str, list[float]]:
-    rpy = pin.rpy.matrixToRpy(pose.rotation)
-    return {
-        "xyz": [round(float(v), 9) for v in pose.translation],
-        "rpy": [round(float(v), 9) for v in rpy],
-    }
-
-
 def _floats(data: Any, n: int, what: str) -> np.ndarray:
     if not isinstance(data, list) or len(data) != n:
         raise ValueError(f"{what} must be a list of {n} numbers")
