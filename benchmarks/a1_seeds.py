@@ -31,8 +31,8 @@ def run_one(args: tuple[str, str, int]) -> dict:
     system = load_spec(spec)
     result = run_system(system, RunOptions(seed=seed, scenario=Path(scenario)))
     report = result.report
-    report["seed"] = seed
-    return report
+    # The cell's counts and cubes (the report's plant section) beside the run's own keys.
+    return {**report, **report.get("plant", {}), "seed": seed}
 
 
 def seeds_of(text: str) -> list[int]:

@@ -10,7 +10,8 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, is_terminal, out, print_diagnostics
-from redcube.errors import RunError, SpecError
+from redcube.errors import SpecError
+from redcube.runtime.engine import Interpreter
 from redcube.runtime.session import RunOptions, run_system
 from redcube.spec.load import check_spec
 
@@ -73,12 +74,10 @@ def run(
             ) as bar:
                 task = bar.add_task("running", total=None, info="")
 
-                def progress(t_ms: int, interp: object) -> None:
-                    extra = getattr(getattr(interp, "plant", None), "progress_text", None)
+                def progress(t_ms: int, interp: Interpreter) -> None:
+                    extra = interp.plant.progress_text() if interp.plant is not None else ""
                     bar.update(
-                        task,
-                        info=f"t = {t_ms / 1000:.1f} s"
-                        + (f"  {extra()}" if callable(extra) else ""),
+                        task, info=f"t = {t_ms / 1000:.1f} s" + (f"  {extra}" if extra else "")
                     )
 
                 outcome = run_system(result.system, options, progress)
@@ -86,9 +85,7 @@ def run(
             outcome = run_system(result.system, options)
     except SpecError as exc:
         print_diagnostics(exc.diagnostics)
-        raise typer.Exit(EXIT_INVALID) from None
-    except RunError as exc:
-        err.print(f"error: {exc}", markup=False)
+        err.print(f"{spec}: nothing was run", markup=False)
         raise typer.Exit(EXIT_INVALID) from None
     if not quiet:
         print_summary(outcome.report)
@@ -113,12 +110,13 @@ def print_summary(report: dict) -> None:
         f"(real-time factor {report['real_time_factor']}), stopped by {report['outcome']}",
         markup=False,
     )
-    if "targets_spawned" in report:
+    plant = report.get("plant", {})
+    if "targets_spawned" in plant:
         out.print(
-            f"red cubes: {report['targets_binned']} of {report['targets_spawned']} binned, "
-            f"{report['targets_missed']} missed, {report['targets_dropped']} dropped; "
-            f"other cubes binned: {report['non_targets_binned']} "
-            f"of {report['non_targets_spawned']}",
+            f"red cubes: {plant['targets_binned']} of {plant['targets_spawned']} binned, "
+            f"{plant['targets_missed']} missed, {plant['targets_dropped']} dropped; "
+            f"other cubes binned: {plant['non_targets_binned']} "
+            f"of {plant['non_targets_spawned']}",
             markup=False,
         )
     table = Table(title=None, show_edge=False)

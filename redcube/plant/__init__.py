@@ -1,9 +1,27 @@
 """The plant: a deterministic, headless PyBullet conveyor cell (arm, gripper, belt, cubes,
-container, camera) behind the two device interfaces the agent may use."""
+container, camera) behind the two device interfaces the agent may use.
 
-from redcube.plant.cell import ConveyorCell
-from redcube.plant.config import CellConfig
-from redcube.plant.cubes import CubeRecord
-from redcube.plant.scenario import Scenario, load_scenario
+The names below are imported on first use, so that reading the cell's configuration or a
+scenario (as `redcube validate` does) does not load PyBullet.
+"""
 
-__all__ = ["CellConfig", "ConveyorCell", "CubeRecord", "Scenario", "load_scenario"]
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Any
+
+_EXPORTS = {
+    "ConveyorCell": "redcube.plant.cell",
+    "CellConfig": "redcube.plant.config",
+    "CubeRecord": "redcube.plant.cubes",
+    "Scenario": "redcube.plant.scenario",
+    "load_scenario": "redcube.plant.scenario",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _EXPORTS:
+        return getattr(import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'redcube.plant' has no attribute {name!r}")

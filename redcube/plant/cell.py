@@ -22,7 +22,7 @@ from redcube.plant.belt import Belt, BeltSpeed
 from redcube.plant.camera import Camera, side_view
 from redcube.plant.config import CellConfig
 from redcube.plant.cubes import CubeDraw, CubeRecord, create_cube_body, draw_cube
-from redcube.plant.scenario import Scenario
+from redcube.plant.scenario import Scenario, cubes_reach_m
 from redcube.plant.scene import DT_S, add_container, add_floor, configure, connect, show_floor
 from redcube.plant.scoring import Container, Scorer
 
@@ -115,13 +115,24 @@ class ConveyorCell:
         spec = self.scenario.cubes
         mass = spec.density_kgm3 * draw.size_m**3
         body = create_cube_body(
-            self.client, draw, pos, cfg.pose.rpy[2], belt.direction * belt.speed, mass,
+            self.client,
+            draw,
+            pos,
+            cfg.pose.rpy[2],
+            belt.direction * belt.speed,
+            mass,
             spec.friction,
         )
         record = CubeRecord(
-            id=len(self.cubes), color=draw.color, target=draw.target, size_m=draw.size_m,
-            spawn_s=self.time_s, yaw_deg=draw.yaw_deg, lateral_m=draw.lateral_m,
-            mass_kg=mass, rgb=draw.rgb,
+            id=len(self.cubes),
+            color=draw.color,
+            target=draw.target,
+            size_m=draw.size_m,
+            spawn_s=self.time_s,
+            yaw_deg=draw.yaw_deg,
+            lateral_m=draw.lateral_m,
+            mass_kg=mass,
+            rgb=draw.rgb,
         )
         self.cubes.append(record)
         self.scorer.add(record, body)
@@ -211,8 +222,7 @@ class ConveyorCell:
 
 def _check_fits(config: CellConfig, scenario: Scenario) -> None:
     """Refuse a scenario whose cubes would not fit on this belt."""
-    spec = scenario.cubes
-    reach = max(abs(v) for v in spec.lateral_m) + spec.max_size() * 0.7072
+    reach = cubes_reach_m(scenario)
     if reach > config.belt.width / 2:
         raise ValueError(
             f"cubes reach {reach:.3f} m from the belt's centre line, "

@@ -200,11 +200,23 @@ class Scenario(_Strict):
 
 def load_scenario(path: str | Path) -> Scenario:
     """Load and validate a scenario file; a bad file raises SpecError with located diagnostics."""
+    return load_scenario_doc(path)[0]
+
+
+def load_scenario_doc(path: str | Path) -> tuple[Scenario, LocatedDoc]:
+    """The scenario and its located document (to place later checks in the file)."""
     doc = load_yaml(path, what="scenario")
     try:
-        return validate_model(Scenario, doc)
+        return validate_model(Scenario, doc), doc
     except SpecError as exc:
         raise SpecError([_with_hint(d, doc) for d in exc.diagnostics]) from None
+
+
+def cubes_reach_m(scenario: Scenario) -> float:
+    """How far from the belt's centre line a cube can reach: the largest lateral offset
+    plus half the diagonal of the largest cube (it may lie at any yaw)."""
+    spec = scenario.cubes
+    return max(abs(v) for v in spec.lateral_m) + spec.max_size() * 0.7072
 
 
 def _with_hint(diag: Diagnostic, doc: LocatedDoc) -> Diagnostic:
@@ -233,8 +245,10 @@ def _fields_at(path: tuple[str | int, ...]) -> list[str]:
         field = model.model_fields.get(name)
         if key in nested:
             model = nested[key]
-        elif field is not None and isinstance(field.annotation, type) and issubclass(
-            field.annotation, BaseModel
+        elif (
+            field is not None
+            and isinstance(field.annotation, type)
+            and issubclass(field.annotation, BaseModel)
         ):
             model = field.annotation
         else:

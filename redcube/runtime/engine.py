@@ -8,33 +8,19 @@ from __future__ import annotations
 
 import time
 from array import array
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
 from redcube.errors import RunError
+from redcube.plants.base import Plant
 from redcube.runtime.compiled import StepResult, SubsystemRunner
+from redcube.runtime.faults import internal_fault, plant_fault
 from redcube.runtime.trace import TraceWriter
 from redcube.spec import ir
-
-
-class Plant(Protocol):
-    """The simulated world the devices of a spec live in."""
-
-    def sense(self, device: str) -> dict[str, Any] | None:
-        """The device's outputs now (None: nothing new, e.g. a lost camera frame)."""
-
-    def actuate(self, device: str, values: dict[str, Any]) -> None:
-        """Hand a real effector the command written to it in this tick."""
-
-    def advance(self) -> None:
-        """One base step of simulated time."""
-
-    @property
-    def finished(self) -> bool:
-        """Whether the plant has nothing more to do (e.g. every cube has an outcome)."""
+from redcube.spec.types import conforms
 
 
 @dataclass
@@ -96,10 +82,11 @@ class Interpreter:
         self.times = {s.name: StepTimes(s.period_ms, array("q")) for s in subs}
         self.every = {s.name: s.period_ms // self.base_ms for s in subs}
         self.routes = self._routes(subs)
+        # Each device is sensed once per its own period, whatever the number of readers.
         self.sensors = [
-            (d.name, d.period_ms // self.base_ms, sub, buf)
+            (d.name, d.period_ms // self.base_ms, self._readers(subs, d.name), d)
             for d in system.devices.values()
-            for sub, buf in self._readers(subs, d.name)
+            if self._readers(subs, d.name)
         ]
         self.tick = 0
         for runner in self.runners.values():
@@ -130,11 +117,12 @@ class Interpreter:
     def step(self) -> None:
         tick, t_ms = self.tick, self.tick * self.base_ms
         plant = self.plant
-        for device, every, sub, buf in self.sensors:
+        for device, every, readers, decl in self.sensors:
             if tick % every == 0:
-                values = plant.sense(device)  # type: ignore[union-attr]
+                values = self._sense(device, decl, t_ms)
                 if values is not None:
-                    self.runners[sub].deliver(buf, values)
+                    for sub, buf in readers:
+                        self.runners[sub].deliver(buf, values)
         t = t_ms / 1000.0
         results: list[tuple[SubsystemRunner, StepResult, int]] = []
         clock = self.clock
@@ -152,9 +140,33 @@ class Interpreter:
                 self.trace.step(t_ms, runner.name, result, elapsed)
         if plant is not None:
             for device, values in commands:
-                plant.actuate(device, values)
-            plant.advance()
+                try:
+                    plant.actuate(device, values)
+                except Exception as exc:
+                    raise plant_fault(plant, f"actuating {device}", t_ms, exc) from None
+                if self.trace is not None:
+                    self.trace.actuate(t_ms, device, values)
+            try:
+                plant.advance(self.base_ms)
+            except Exception as exc:
+                raise plant_fault(plant, "advancing", t_ms, exc) from None
         self.tick += 1
+
+    def _sense(self, device: str, decl: ir.Device, t_ms: int) -> dict[str, Any] | None:
+        """A device's outputs from the plant, checked against the spec's channels."""
+        try:
+            values = self.plant.sense(device)  # type: ignore[union-attr]
+        except Exception as exc:
+            raise plant_fault(self.plant, f"sensing {device}", t_ms, exc) from None
+        if values is None:
+            return None
+        problem = check_sensed(decl, values)
+        if problem is not None:
+            raise RunError(
+                f"t = {t_ms / 1000:.3f} s: plant '{type(self.plant).__name__}' gave device "
+                f"{device} {problem}"
+            )
+        return values if type(values) is dict else dict(values)
 
     def _commit(
         self, results: list[tuple[SubsystemRunner, StepResult, int]]
@@ -188,7 +200,7 @@ class Interpreter:
                 if end_tick is not None and self.tick >= end_tick:
                     outcome = RunOutcome("duration", self.t_ms)
                     break
-                if self.plant is not None and self.plant.finished:
+                if self.plant is not None and self._finished():
                     outcome = RunOutcome("finished", self.t_ms)
                     break
                 self.step()
@@ -196,11 +208,45 @@ class Interpreter:
                     progress(self.t_ms)
         except RunError as exc:
             outcome = RunOutcome("error", self.t_ms, str(exc))
+        except Exception as exc:  # a bug of redcube's own; still ends with the report
+            outcome = RunOutcome("error", self.t_ms, internal_fault(exc))
         except KeyboardInterrupt:
             outcome = RunOutcome("interrupted", self.t_ms, "interrupted by the user")
         if self.trace is not None:
             self.trace.end(outcome.t_ms, outcome.reason, outcome.message)
         return outcome
 
+    def _finished(self) -> bool:
+        try:
+            return bool(self.plant.finished)  # type: ignore[union-attr]
+        except Exception as exc:
+            raise plant_fault(
+                self.plant, "telling whether it has finished", self.t_ms, exc
+            ) from None
+
     def timing(self) -> dict[str, dict[str, Any]]:
         return {name: t.summary() for name, t in self.times.items()}
+
+
+def check_sensed(device: ir.Device, values: Any) -> str | None:
+    """None when a plant's reading has exactly the device's output channels, each of its
+    declared type; else what is wrong."""
+    if not isinstance(values, Mapping):
+        return f"a {type(values).__name__}, not a mapping of its channels"
+    outputs = device.outputs
+    if len(values) != len(outputs) or any(ch not in values for ch in outputs):
+        missing = sorted(set(outputs) - set(values))
+        extra = sorted(set(values) - set(outputs))
+        return "channels " + "; ".join(
+            part
+            for part in (
+                f"missing {', '.join(missing)}" if missing else "",
+                f"undeclared {', '.join(map(str, extra))}" if extra else "",
+            )
+            if part
+        )
+    for ch, f in outputs.items():
+        problem = conforms(f.vtype, values[ch])
+        if problem:
+            return f"channel '{ch}': {problem}"
+    return None

@@ -1,8 +1,16 @@
-"""One run of a spec, as `redcube run` makes it: interpreter, plant, trace and report together."""
+"""One run of a spec, as `redcube run` makes it: plant, interpreter, trace and report together.
+
+Bad input — an option the plant cannot honour, a scenario that does not check, an output
+path that cannot be written — is refused with a SpecError before anything runs. From then
+on every run ends with its report, whatever goes wrong: the plant failing to start, a block
+or the plant raising, a value breaking its type, Ctrl-C.
+"""
 
 from __future__ import annotations
 
 import json
+import os
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -10,8 +18,11 @@ from pathlib import Path
 from typing import Any
 
 from redcube import __version__
-from redcube.errors import Diagnostic, Location, SpecError
-from redcube.runtime.engine import Interpreter, Plant, RunOutcome
+from redcube.errors import Diagnostic, Location, RunError, SpecError
+from redcube.plants.base import Plant, PlantRequest, Problem, spec_devices
+from redcube.plants.checking import check_plant_use
+from redcube.runtime.engine import Interpreter, RunOutcome
+from redcube.runtime.faults import describe, internal_fault, source_file, user_line
 from redcube.runtime.trace import TraceWriter
 from redcube.runtime.values import to_json
 from redcube.spec import ir
@@ -38,64 +49,102 @@ class RunResult:
     report: dict[str, Any]
 
 
+def _refuse(where: str, message: str, hint: str | None = None) -> SpecError:
+    return SpecError([Diagnostic(Location(where), message, hint=hint)])
+
+
 def writable(path: Path | None, what: str) -> None:
     """Refuse, before anything runs, an output path whose folder does not exist."""
     if path is None:
         return
-    parent = path.resolve().parent
-    if not parent.is_dir():
-        raise SpecError(
-            [
-                Diagnostic(
-                    Location(str(path)), f"cannot write the {what}: folder {parent} does not exist"
-                )
-            ]
-        )
-    if path.is_dir():
-        raise SpecError(
-            [Diagnostic(Location(str(path)), f"cannot write the {what}: it is a folder")]
-        )
+    try:
+        parent = path.resolve().parent
+        is_dir = path.is_dir()
+        parent_ok = parent.is_dir()
+    except (OSError, ValueError) as exc:
+        raise _refuse(str(path), f"cannot write the {what}: {exc}") from None
+    if not parent_ok:
+        raise _refuse(str(path), f"cannot write the {what}: folder {parent} does not exist")
+    if is_dir:
+        raise _refuse(str(path), f"cannot write the {what}: it is a folder")
 
 
 def needs_display(options: RunOptions) -> None:
     """PyBullet's window needs an X display on Linux; without one it would end the process."""
-    import os
-    import sys
-
     if (
         options.gui
         and sys.platform.startswith("linux")
         and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
     ):
-        raise SpecError(
-            [
-                Diagnostic(
-                    Location("--gui"),
-                    "--gui needs a display, and none is set (DISPLAY)",
-                    hint="run without --gui, or under a display server such as Xvfb",
-                )
-            ]
+        raise _refuse(
+            "--gui",
+            "--gui needs a display, and none is set (DISPLAY)",
+            hint="run without --gui, or under a display server such as Xvfb",
         )
 
 
-def make_plant(system: ir.System, options: RunOptions) -> tuple[Plant | None, int]:
-    """The spec's plant and the seed it runs with (the plant decides its default seed)."""
-    if system.plant is None:
-        return None, 0 if options.seed is None else options.seed
+def plant_request(system: ir.System, options: RunOptions) -> tuple[type[Plant], PlantRequest]:
+    """The plant class and what it is started with; SpecError for options it cannot honour."""
+    plant = system.plant
+    assert plant is not None and plant.cls is not None, "a valid spec has a resolved plant"
+    cls: type[Plant] = plant.cls
+    if options.gui and not cls.supports_gui:
+        raise _refuse("--gui", f"plant '{plant.model}' has no window to show")
     needs_display(options)
-    if system.plant.model != "conveyor_cell":
-        raise SpecError(
-            [
-                Diagnostic(
-                    Location(system.file),
-                    f"unknown plant model '{system.plant.model}'",
-                    hint="the available plant is: conveyor_cell",
-                )
-            ]
+    if options.video is not None:
+        has_images = any(
+            f.vtype.kind == "image" for d in system.devices.values() for f in d.outputs.values()
         )
-    from redcube.runtime.plants import make_conveyor_cell
+        if not cls.supports_video or not has_images:
+            raise _refuse(
+                "--video",
+                f"plant '{plant.model}' cannot film this run"
+                + ("" if has_images else ": the spec has no camera (no image channel)"),
+            )
+    scenario = Path(plant.scenario) if plant.scenario else None
+    if options.scenario is not None:
+        if not cls.accepts_scenario:
+            raise _refuse("--scenario", f"plant '{plant.model}' reads no scenario file")
+        scenario = options.scenario
+        try:
+            found = scenario.is_file()
+        except (OSError, ValueError) as exc:
+            raise _refuse(str(scenario), f"scenario path is not usable: {exc}") from None
+        if not found:
+            raise _refuse(str(scenario), "scenario file not found")
+    request = PlantRequest(
+        params=plant.params,
+        devices=spec_devices(system.devices),
+        scenario=scenario,
+        seed=options.seed,
+        gui=options.gui,
+        video=options.video,
+        base_step_ms=system.base_step_ms,
+        spec_file=system.file,
+    )
+    if options.scenario is not None:  # the spec's own scenario was checked by validate
+        problems = check_plant_use(cls, plant.model, request)
+        if problems:
+            raise SpecError([_diagnostic(system, p) for p in problems])
+    return cls, request
 
-    return make_conveyor_cell(system, options)
+
+def _diagnostic(system: ir.System, problem: Problem | Diagnostic) -> Diagnostic:
+    if isinstance(problem, Diagnostic):
+        return problem
+    return Diagnostic(Location(system.file), problem.message, hint=problem.hint)
+
+
+def start_plant(cls: type[Plant], request: PlantRequest) -> Plant:
+    """Construct the plant; whatever it raises becomes a RunError naming its line."""
+    try:
+        return cls(request)
+    except (Exception, SystemExit) as exc:
+        line = user_line(exc, [source_file(cls) or ""])
+        raise RunError(
+            f"plant {cls.__name__} failed to start: {describe(exc)}"
+            + (f"\n  at {line}" if line else "")
+        ) from None
 
 
 def run_system(
@@ -103,61 +152,146 @@ def run_system(
     options: RunOptions,
     progress: Callable[[int, Interpreter], None] | None = None,
 ) -> RunResult:
-    """Run a checked System; bad options are SpecError before anything runs."""
+    """Run a checked System; bad options are SpecError before anything runs, and from then
+    on the run always ends with its report (written to `options.report` when given)."""
     for path, what in (
         (options.trace, "trace"),
         (options.report, "report"),
         (options.video, "video"),
     ):
         writable(path, what)
-    plant, seed = make_plant(system, options)
-    trace = None
+    if options.scenario is not None and system.plant is None:
+        raise _refuse("--scenario", "the spec has no plant to read a scenario")
+    if (options.gui or options.video is not None) and system.plant is None:
+        raise _refuse("--gui" if options.gui else "--video", "the spec has no plant")
+    started = None if system.plant is None else plant_request(system, options)
+    seed = 0 if options.seed is None else options.seed
+    run = _Run(system, options)
     try:
-        if options.trace is not None:
-            trace = TraceWriter(
-                options.trace,
-                header={
-                    "spec": system.file,
-                    "seed": seed,
-                    "redcube": __version__,
-                    "base_step_ms": system.base_step_ms,
-                    "subsystems": {s.name: s.period_ms for s in system.subsystems()},
-                },
-            )
-        interp = Interpreter(
-            system, plant=plant, trace=trace, check_contracts=options.check_contracts
-        )
-        duration_ms = None
-        if options.duration_s is not None:
-            duration_ms = int(round(options.duration_s * 1000))
-        elif plant is None:
-            duration_ms = int(DEFAULT_DURATION_S * 1000)
-        else:
-            duration_ms = getattr(plant, "cap_ms", None)
-        start = time.perf_counter()
-        callback = (lambda t_ms: progress(t_ms, interp)) if progress is not None else None
-        outcome = interp.run(duration_ms, progress=callback)
-        wall = time.perf_counter() - start
-        report = build_report(system, interp, outcome, wall, seed, plant)
+        run.go(started, progress)
     finally:
-        if trace is not None:
-            trace.close()
-        if plant is not None and hasattr(plant, "close"):
-            plant.close()
+        run.close()
+    if run.plant is not None:
+        seed = run.plant_seed
+    report = build_report(system, run.interp, run.outcome, run.wall_s, seed, run.plant_summary)
     if options.report is not None:
         options.report.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
-    return RunResult(outcome, report)
+    return RunResult(run.outcome, report)
+
+
+class _Run:
+    """The parts of one run, kept so that whatever fails, the report can still be built."""
+
+    def __init__(self, system: ir.System, options: RunOptions) -> None:
+        self.system = system
+        self.options = options
+        self.plant: Plant | None = None
+        self.trace: TraceWriter | None = None
+        self.interp: Interpreter | None = None
+        self.outcome = RunOutcome("error", 0, "the run did not start")
+        self.wall_s = 0.0
+        self.plant_seed = 0 if options.seed is None else options.seed
+        self.plant_summary: dict[str, Any] | None = None
+
+    def go(
+        self,
+        started: tuple[type[Plant], PlantRequest] | None,
+        progress: Callable[[int, Interpreter], None] | None,
+    ) -> None:
+        options, system = self.options, self.system
+        start = time.perf_counter()
+        try:
+            if started is not None:
+                self.plant = start_plant(*started)
+                self.plant_seed = _plant_seed(self.plant)
+            if options.trace is not None:
+                self.trace = TraceWriter(options.trace, header=self._header())
+            self.interp = Interpreter(
+                system, plant=self.plant, trace=self.trace, check_contracts=options.check_contracts
+            )
+            interp = self.interp
+            callback = (lambda t_ms: progress(t_ms, interp)) if progress is not None else None
+            self.outcome = interp.run(self._duration_ms(), progress=callback)
+        except RunError as exc:
+            self.outcome = RunOutcome("error", self._t_ms(), str(exc))
+        except KeyboardInterrupt:
+            self.outcome = RunOutcome("interrupted", self._t_ms(), "interrupted by the user")
+        except Exception as exc:
+            self.outcome = RunOutcome("error", self._t_ms(), internal_fault(exc))
+        finally:
+            self.wall_s = time.perf_counter() - start
+
+    def _header(self) -> dict[str, Any]:
+        system = self.system
+        return {
+            "spec": system.file,
+            "seed": self.plant_seed,
+            "redcube": __version__,
+            "plant": system.plant.model if system.plant else None,
+            "base_step_ms": system.base_step_ms,
+            "subsystems": {s.name: s.period_ms for s in system.subsystems()},
+        }
+
+    def _duration_ms(self) -> int | None:
+        if self.options.duration_s is not None:
+            return int(round(self.options.duration_s * 1000))
+        if self.plant is None:
+            return int(DEFAULT_DURATION_S * 1000)
+        try:
+            natural = self.plant.duration_ms()
+        except Exception as exc:
+            raise RunError(
+                f"plant {type(self.plant).__name__}.duration_ms() raised {describe(exc)}"
+            ) from None
+        if natural is None:
+            return int(round(type(self.plant).default_duration_s * 1000))
+        return int(natural)
+
+    def _t_ms(self) -> int:
+        return self.interp.t_ms if self.interp is not None else 0
+
+    def close(self) -> None:
+        """Summarise and close the plant, end the trace: each step whatever the others did."""
+        if self.plant is not None:
+            try:
+                self.plant_summary = to_json(self.plant.summary())
+            except Exception as exc:
+                self._fail(f"plant {type(self.plant).__name__}.summary() raised {describe(exc)}")
+            try:
+                self.plant.close()
+            except Exception as exc:
+                self._fail(f"plant {type(self.plant).__name__}.close() raised {describe(exc)}")
+        if self.trace is None and self.options.trace is not None:
+            try:  # the run stopped before the trace was opened: it still gets its end
+                self.trace = TraceWriter(self.options.trace, header=self._header())
+            except OSError as exc:
+                self._fail(f"cannot write the trace: {exc}")
+        if self.trace is not None and not self.trace.ended:
+            self.trace.end(self.outcome.t_ms, self.outcome.reason, self.outcome.message)
+
+    def _fail(self, message: str) -> None:
+        if self.outcome.reason != "error":
+            self.outcome = RunOutcome("error", self.outcome.t_ms, message)
+
+
+def _plant_seed(plant: Plant) -> int:
+    try:
+        return int(plant.seed)
+    except Exception as exc:
+        raise RunError(f"plant {type(plant).__name__}.seed raised {describe(exc)}") from None
 
 
 def build_report(
     system: ir.System,
-    interp: Interpreter,
+    interp: Interpreter | None,
     outcome: RunOutcome,
     wall_s: float,
     seed: int,
-    plant: Plant | None,
+    plant_summary: dict[str, Any] | None,
 ) -> dict[str, Any]:
-    sim_s = interp.t_ms / 1000.0
+    """The run's report: outcome, times, per-subsystem timing and behaviours, final memory,
+    and the plant's own summary under `plant`."""
+    sim_s = outcome.t_ms / 1000.0
     report: dict[str, Any] = {
         "spec": system.file,
         "seed": seed,
@@ -166,17 +300,23 @@ def build_report(
         "sim_time_s": round(sim_s, 3),
         "wall_time_s": round(wall_s, 3),
         "real_time_factor": round(sim_s / wall_s, 3) if wall_s > 0 else None,
-        "subsystems": interp.timing(),
-        "behaviours": {
-            name: {"selected": r.selections, "steps": r.behaviour_steps}
-            for name, r in interp.runners.items()
-        },
-        "final_memory": {
-            name: to_json({k: v for k, v in r.memory.items()}) for name, r in interp.runners.items()
-        },
+        "subsystems": interp.timing() if interp is not None else {},
+        "behaviours": (
+            {
+                name: {"selected": r.selections, "steps": r.behaviour_steps}
+                for name, r in interp.runners.items()
+            }
+            if interp is not None
+            else {}
+        ),
+        "final_memory": (
+            {name: to_json(dict(r.memory)) for name, r in interp.runners.items()}
+            if interp is not None
+            else {}
+        ),
     }
-    if plant is not None and hasattr(plant, "summary"):
-        report.update(plant.summary())
+    if system.plant is not None:
+        report["plant"] = {"model": system.plant.model, **(plant_summary or {})}
     return report
 
 

@@ -17,6 +17,7 @@ class TraceWriter:
 
     def __init__(self, path: str | Path, *, header: dict[str, Any]) -> None:
         self.path = Path(path)
+        self.ended = False
         self._fh: IO[str] = self.path.open("w", encoding="utf-8", buffering=1)
         self._write({"type": "header", **header})
 
@@ -45,8 +46,13 @@ class TraceWriter:
         record["compute_us"] = round(elapsed_ns / 1000.0, 1)
         self._write(record)
 
+    def actuate(self, t_ms: int, device: str, values: dict[str, Any]) -> None:
+        """A command handed to a real effector in this tick."""
+        self._write({"type": "actuate", "t_ms": t_ms, "device": device, "values": to_json(values)})
+
     def end(self, t_ms: int, reason: str, message: str | None) -> None:
         self._write({"type": "end", "t_ms": t_ms, "reason": reason, "message": message})
+        self.ended = True
         self.close()
 
     def close(self) -> None:

@@ -7,6 +7,7 @@ diagram commands can still draw the valid parts of a broken spec.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from pathlib import Path
@@ -147,21 +148,66 @@ class Builder:
             )
 
     def plant(self) -> ir.Plant | None:
+        """The plant the spec names, checked against its devices (see redcube.plants).
+
+        A spec with devices and no `plant` runs them on the scripted plant, every receptor
+        channel at its type's default.
+        """
         plant = self.model.plant
         if plant is None:
-            return None
+            if not self.devices:
+                return None
+            return self.checked_plant(ir.Plant("scripted", None, {}, implicit=True))
         scenario = None
         if plant.scenario is not None:
-            base = self.spec_dir or Path.cwd()
-            path = (base / plant.scenario).resolve()
-            if not path.is_file():
-                self.error(
-                    ("plant", "scenario"),
-                    f"scenario file '{plant.scenario}' not found",
-                    hint=f"looked for {path}",
-                )
-            scenario = str(path)
-        return ir.Plant(plant.model, scenario, dict(plant.params))
+            scenario = self.scenario_path(plant.scenario)
+        return self.checked_plant(ir.Plant(plant.model, scenario, dict(plant.params)))
+
+    def scenario_path(self, text: str) -> str | None:
+        base = self.spec_dir or Path.cwd()
+        try:
+            path = (base / text).resolve()
+            found = path.is_file()
+        except (OSError, ValueError) as exc:
+            self.error(("plant", "scenario"), f"scenario path is not usable: {exc}")
+            return None
+        if not found:
+            self.error(
+                ("plant", "scenario"),
+                f"scenario file '{text}' not found",
+                hint=f"looked for {path}",
+            )
+            return None
+        return str(path)
+
+    def checked_plant(self, plant: ir.Plant) -> ir.Plant:
+        from redcube.plants.base import PlantRequest, spec_devices
+        from redcube.plants.checking import check_plant_use
+        from redcube.plants.registry import plant_for
+
+        try:
+            cls = plant_for(plant.model, self.spec_dir)
+        except BindingError as exc:
+            self.error(("plant", "model"), exc.message, exc.hint)
+            return plant
+        if plant.scenario is not None and not cls.accepts_scenario:
+            self.error(
+                ("plant", "scenario"),
+                f"plant '{plant.model}' reads no scenario file",
+                hint="remove 'scenario'",
+            )
+        request = PlantRequest(
+            params=plant.params,
+            devices=spec_devices(self.devices),
+            scenario=Path(plant.scenario) if plant.scenario else None,
+            spec_file=self.doc.file,
+        )
+        for problem in check_plant_use(cls, plant.model, request):
+            if isinstance(problem, Diagnostic):
+                self.diagnostics.append(problem)
+            else:
+                self.error(problem.path, problem.message, problem.hint, key=problem.key)
+        return dataclasses.replace(plant, cls=cls)
 
     def assumptions(self) -> dict[str, ir.Assumption]:
         out = {}

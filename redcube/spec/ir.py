@@ -178,9 +178,15 @@ class Assumption:
 
 @dataclass(frozen=True)
 class Plant:
+    """The world the devices live in: `cls` is the plant class `model` names (None when it
+    did not resolve); `implicit` when the spec names no plant and its devices run on the
+    scripted plant."""
+
     model: str
     scenario: str | None  # resolved path, or None
     params: Mapping[str, Any]
+    cls: type | None = None
+    implicit: bool = False
 
 
 @dataclass(frozen=True)

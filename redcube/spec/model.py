@@ -153,8 +153,14 @@ class DeviceModel(_Strict):
     params: dict[Ident, Any] = Field(default_factory=dict)
 
 
+PLANT_MODEL = r"^[A-Za-z_][A-Za-z0-9_]*(?:(?:\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*)?$"
+PlantName = Annotated[str, StringConstraints(pattern=PLANT_MODEL)]
+
+
 class PlantModel(_Strict):
-    model: Ident = Field(description="the simulated world, e.g. conveyor_cell")
+    model: PlantName = Field(
+        description="the world: conveyor_cell, scripted, a registered name, or module:Class"
+    )
     scenario: str | None = Field(None, description="scenario file, relative to the spec")
     params: dict[Ident, Any] = Field(default_factory=dict)
 

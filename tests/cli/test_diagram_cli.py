@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shlex
+import shutil
 from pathlib import Path
 
 import pytest
@@ -76,6 +77,7 @@ def test_unreadable_yaml_writes_nothing(runner: CliRunner, tmp_path: Path) -> No
 
 def test_invalid_spec_still_draws_its_valid_parts(runner: CliRunner, tmp_path: Path) -> None:
     spec = tmp_path / "broken.yaml"
+    shutil.copytree(TRAFFIC_LIGHT.parent / "scenarios", tmp_path / "scenarios")
     spec.write_text(TRAFFIC_LIGHT.read_text().replace("traffic_light:advance_phase",
                                                       "traffic_light:advance"))
     out = tmp_path / "out"

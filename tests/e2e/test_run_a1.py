@@ -10,17 +10,16 @@ from typer.testing import CliRunner
 from redcube.cli.main import app
 from tests.conftest import SPECS
 
-REPORT_KEYS = {
+REPORT_KEYS = {"sim_time_s", "wall_time_s", "real_time_factor", "subsystems", "plant"}
+PLANT_KEYS = {
+    "model",
+    "seed",
     "targets_spawned",
     "targets_binned",
     "targets_missed",
     "targets_dropped",
     "non_targets_spawned",
     "non_targets_binned",
-    "sim_time_s",
-    "wall_time_s",
-    "real_time_factor",
-    "subsystems",
     "cubes",
 }
 CUBE_KEYS = {
@@ -61,10 +60,12 @@ def test_short_scenario_bins_the_red_cubes_and_only_them(short_run):
     assert result.exit_code == 0, result.output
     assert REPORT_KEYS <= set(report)
     assert report["outcome"] == "finished"
-    assert report["targets_spawned"] >= 1
-    assert report["targets_binned"] == report["targets_spawned"]
-    assert report["non_targets_spawned"] >= 1 and report["non_targets_binned"] == 0
-    for cube in report["cubes"]:
+    cell = report["plant"]
+    assert PLANT_KEYS <= set(cell) and cell["model"] == "conveyor_cell"
+    assert cell["targets_spawned"] >= 1
+    assert cell["targets_binned"] == cell["targets_spawned"]
+    assert cell["non_targets_spawned"] >= 1 and cell["non_targets_binned"] == 0
+    for cube in cell["cubes"]:
         assert CUBE_KEYS <= set(cube)
         if cube["target"]:
             assert cube["outcome"] == "binned"

@@ -78,13 +78,19 @@ def test_conditions_and_functions_are_latex(traffic) -> None:
 
 def test_an_invalid_spec_is_described_after_its_errors(tmp_path: Path) -> None:
     spec = tmp_path / "broken.yaml"
+    shutil.copytree(TRAFFIC_LIGHT.parent / "scenarios", tmp_path / "scenarios")
     spec.write_text(TRAFFIC_LIGHT.read_text().replace("traffic_light:interlock",
                                                       "traffic_light:no_such_block"))
     result = check_spec(spec)
     assert not result.ok and result.system is not None
     text = render(result.system, result.diagnostics, "md", source="broken.yaml", figures_dir="")
     assert "## Problems" in text and "**The spec has 2 errors**" in text
-    assert "- `broken.yaml:189:27`: binding" in text and "no block 'no\\_such\\_block'" in text
+    line = next(
+        n
+        for n, row in enumerate(spec.read_text().splitlines(), start=1)
+        if "no_such_block" in row
+    )
+    assert f"- `broken.yaml:{line}:27`: binding" in text and "no block 'no\\_such\\_block'" in text
     assert "#### Behaviour `Cycle`" in text  # the valid parts are still there
     assert "No behaviour of lamps checked; see the problems above." in text
 

@@ -75,8 +75,8 @@ class Crossing:
         if not self.lamps or self.lamps[-1][1] != lit:
             self.lamps.append((self.t_ms, lit))
 
-    def advance(self) -> None:
-        self.t_ms += 10
+    def advance(self, ms: int) -> None:
+        self.t_ms += ms
 
     @property
     def finished(self) -> bool:

@@ -6,7 +6,7 @@ devices:
     kind: real_receptor
     period_ms: 40
     outputs:
-      img: {type: image}
+      img: {type: image, shape: [48, 64, 3]}
 agents:
   a:
     subsystems:

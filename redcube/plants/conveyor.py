@@ -1,0 +1,258 @@
+"""The conveyor cell as a plant: the PyBullet cell of `redcube.plant` behind the contract.
+
+Devices: the arm `E1` (a real effector: takes motor increments `m_dp` and a gripper opening
+`w_e`, reports motor positions `m_c` and the measured opening `w_c`) and the camera `R1` (a
+real receptor: gives `image`, its shape from R1's `width` and `height`). The spec names the
+scenario file and the cell's parameters (`plant.params`, as `redcube.plant.CellConfig`
+keys); the devices' own parameters (E1's gear ratios, R1's image size, field of view and
+pose) override the cell's, so one spec file describes the whole system.
+
+PyBullet is imported only when a cell is started: validating a spec costs no physics.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+
+from redcube.errors import Diagnostic, SpecError
+from redcube.plants.base import (
+    DeviceDecl,
+    Plant,
+    PlantRequest,
+    Problem,
+    SpecDevice,
+    channel,
+    effector,
+    receptor,
+)
+
+ARM_PARAMS = {"gear_ratios": "motor turns per joint turn, one per joint"}
+CAMERA_PARAMS = {
+    "width": "image width (px)",
+    "height": "image height (px)",
+    "fov_deg": "vertical field of view (degrees)",
+    "near": "near clipping plane (m)",
+    "far": "far clipping plane (m)",
+    "pose": "the optical frame in frame 0 (x right, y down, z forward)",
+}
+DEFAULT_IMAGE = (640, 480)
+
+
+class ConveyorCellPlant(Plant):
+    """The red-cube conveyor cell: arm E1 with its gripper, camera R1, belt, cubes, bin."""
+
+    supports_gui = True
+    supports_video = True
+    accepts_scenario = True
+
+    @classmethod
+    def declare_devices(
+        cls, params: Mapping[str, Any], spec_devices: Mapping[str, SpecDevice]
+    ) -> Mapping[str, DeviceDecl]:
+        camera = spec_devices.get("R1")
+        width, height = DEFAULT_IMAGE
+        if camera is not None:
+            width = _int_or(camera.params.get("width"), width)
+            height = _int_or(camera.params.get("height"), height)
+        return {
+            "E1": effector(
+                {"m_dp": channel("vector", "rad", size=6), "w_e": channel("float", "m")},
+                {"m_c": channel("vector", "rad", size=6), "w_c": channel("float", "m")},
+                params=ARM_PARAMS,
+                meaning="the 6-DOF arm with its two-finger gripper",
+            ),
+            "R1": receptor(
+                {"image": channel("image", shape=(height, width, 3))},
+                params=CAMERA_PARAMS,
+                meaning="the RGB camera above the belt",
+            ),
+        }
+
+    @classmethod
+    def check(cls, request: PlantRequest) -> Iterable[Problem | Diagnostic]:
+        config, problems = _config(request)
+        if config is None or request.scenario is None:
+            return problems
+        from redcube.plant.scenario import cubes_reach_m, load_scenario_doc
+
+        try:
+            scenario, doc = load_scenario_doc(request.scenario)
+        except SpecError as exc:
+            return [*problems, *exc.diagnostics]
+        reach, half = cubes_reach_m(scenario), config.belt.width / 2
+        if reach > half:
+            problems.append(
+                doc.diag(
+                    ("cubes", "lateral_m"),
+                    f"cubes would reach {reach:.3f} m from the belt's centre line (largest "
+                    f"lateral offset plus half the largest cube's diagonal), beyond its "
+                    f"half-width {half:.3f} m",
+                    hint="make the lateral offsets or the cube sizes smaller",
+                )
+            )
+        return problems
+
+    # -- a run -------------------------------------------------------------------------
+    def __init__(self, request: PlantRequest) -> None:
+        super().__init__(request)
+        from redcube.plant import ConveyorCell, load_scenario
+
+        config, problems = _config(request)
+        if config is None:  # check() refused it already; kept for direct use
+            raise ValueError("; ".join(p.message for p in problems))
+        scenario = load_scenario(request.scenario) if request.scenario is not None else None
+        self.cell = ConveyorCell(config, scenario, seed=request.seed, gui=request.gui)
+        self.arm = "E1" if "E1" in request.devices else None
+        self.camera = "R1" if "R1" in request.devices else None
+        self.video = None
+        if request.video is not None:
+            from redcube.plant.video import VideoWriter
+
+            self.video = VideoWriter(request.video, self.cell)
+        self._closed = False
+
+    @property
+    def seed(self) -> int:
+        return self.cell.seed
+
+    def sense(self, device: str) -> Mapping[str, Any] | None:
+        if device == self.arm:
+            return self.cell.read_effector()
+        if device == self.camera:
+            image = self.cell.read_camera()
+            if self.video is not None:
+                self.video.frame(image)
+            return None if image is None else {"image": image}
+        return None
+
+    def actuate(self, device: str, values: Mapping[str, Any]) -> None:
+        if device == self.arm:
+            self.cell.apply_effector(np.asarray(values["m_dp"], dtype=float), float(values["w_e"]))
+
+    def advance(self, ms: int) -> None:
+        for _ in range(ms):
+            self.cell.step()
+
+    @property
+    def finished(self) -> bool:
+        return bool(self.cell.finished)
+
+    def duration_ms(self) -> int | None:
+        return self.cell.cap_tick * self.cell.dt_ms
+
+    def progress_text(self) -> str:
+        cubes = self.cell.cubes
+        binned = sum(c.target and c.outcome == "binned" for c in cubes)
+        return f"red cubes binned {binned}/{sum(c.target for c in cubes)}"
+
+    def summary(self) -> dict[str, Any]:
+        data = self.cell.summary()
+        data["cubes"] = [_cube(c) for c in data["cubes"]]
+        return data
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            if self.video is not None:
+                self.video.close()
+        finally:
+            self.cell.close()
+
+
+def _int_or(value: Any, default: int) -> int:
+    return value if isinstance(value, int) and not isinstance(value, bool) else default
+
+
+def cell_params(request: PlantRequest) -> dict[str, Any]:
+    """The CellConfig data the spec describes: plant.params, then the devices' parameters."""
+    data = copy.deepcopy(dict(request.params))
+    arm, camera_device = request.devices.get("E1"), request.devices.get("R1")
+    if arm is not None and "gear_ratios" in arm.params:
+        data.setdefault("arm", {})["gear_ratios"] = arm.params["gear_ratios"]
+    if camera_device is not None:
+        camera = data.setdefault("camera", {})
+        for key in CAMERA_PARAMS:
+            if key in camera_device.params:
+                camera[key] = camera_device.params[key]
+    return data
+
+
+def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
+    """The cell's configuration, or None and the problems located in the spec."""
+    from pydantic import ValidationError
+
+    from redcube.plant.config import CellConfig
+
+    data = cell_params(request)
+    problems: list[Problem | Diagnostic] = []
+    camera = data.get("camera")
+    if isinstance(camera, dict) and "pose" in camera:
+        try:
+            camera["pose"] = _urdf_pose(camera["pose"])
+        except ValueError as exc:
+            problems.append(Problem(("devices", "R1", "params", "pose"), f"camera pose: {exc}"))
+            return None, problems
+    try:
+        return CellConfig.model_validate(data), problems
+    except ValidationError as exc:
+        for e in exc.errors():
+            problems.append(Problem(_spec_path(request, tuple(e["loc"])), _message(e)))
+        return None, problems
+
+
+def _spec_path(request: PlantRequest, loc: tuple[Any, ...]) -> tuple[str | int, ...]:
+    """Where in the spec a CellConfig error comes from: a device parameter or plant.params."""
+    if loc[:1] == ("camera",) and len(loc) > 1 and loc[1] in CAMERA_PARAMS:
+        device = request.devices.get("R1")
+        if device is not None and loc[1] in device.params:
+            return ("devices", "R1", "params", *loc[1:])
+    if loc[:2] == ("arm", "gear_ratios"):
+        device = request.devices.get("E1")
+        if device is not None and "gear_ratios" in device.params:
+            return ("devices", "E1", "params", *loc[1:])
+    return ("plant", "params", *loc)
+
+
+def _message(error: Mapping[str, Any]) -> str:
+    where = ".".join(str(x) for x in error["loc"])
+    text = str(error["msg"]).removeprefix("Value error, ")
+    if error.get("type") == "extra_forbidden":
+        return f"the conveyor cell has no parameter '{where}'"
+    return f"cell parameter {where}: {text}"
+
+
+def _urdf_pose(data: Any) -> dict[str, list[float]]:
+    import pinocchio as pin
+
+    from redcube.spec.types import pose_from_yaml
+
+    pose = pose_from_yaml(data)
+    return {
+        "xyz": [float(v) for v in pose.translation],
+        "rpy": [float(v) for v in pin.rpy.matrixToRpy(pose.rotation)],
+    }
+
+
+def _cube(record: dict[str, Any]) -> dict[str, Any]:
+    """A cube's record under the report's names."""
+    out = {
+        "id": record["id"],
+        "color": record["color"],
+        "target": record["target"],
+        "size_m": record["size_m"],
+        "outcome": record["outcome"],
+        "t_spawn_s": record["spawn_s"],
+        "t_grasp_s": record["grasp_s"],
+        "t_release_s": record["release_s"],
+        "grasp_error_mm": record["grasp_error_mm"],
+    }
+    out.update(
+        {k: v for k, v in record.items() if k in ("yaw_deg", "lateral_m", "mass_kg", "end_s")}
+    )
+    return out

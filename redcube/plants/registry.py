@@ -1,0 +1,67 @@
+"""`plant_for(model)`: the one place a spec's `plant.model` becomes a plant class.
+
+A model is a registered name — the built-ins below, or a name an installed package adds
+through the entry-point group `redcube.plants` (`room = mylab.plants:Room`) — or
+`module:Class`, resolved by the same rules as block bindings (a file beside the spec, or a
+module of a package that declares itself; see `redcube.spec.bindings`). Nothing is
+imported that no one declared.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+from pathlib import Path
+
+from redcube.plants.base import Plant
+from redcube.spec.bindings import PLANTS_GROUP, BindingError, import_module, split_binding
+from redcube.spec.source import did_you_mean
+
+BUILTIN = {
+    "conveyor_cell": "redcube.plants.conveyor:ConveyorCellPlant",
+    "scripted": "redcube.plants.scripted:ScriptedPlant",
+}
+"""The plants that ship with redcube, by model name."""
+
+
+def plant_names() -> dict[str, str]:
+    """Every registered model name with the `module:Class` it stands for."""
+    names = dict(BUILTIN)
+    for ep in importlib.metadata.entry_points(group=PLANTS_GROUP):
+        names.setdefault(ep.name, ep.value.strip())
+    return names
+
+
+def plant_for(model: str, spec_dir: Path | None) -> type[Plant]:
+    """The plant class `model` names; BindingError (message and hint) when there is none."""
+    names = plant_names()
+    target = names.get(model)
+    if target is None:
+        if ":" not in model:
+            hint = did_you_mean(model, names)
+            raise BindingError(
+                f"unknown plant model '{model}'",
+                hint=hint
+                or f"the plants are: {', '.join(sorted(names))}; or name your own "
+                "as module:Class (a .py file beside the spec)",
+            )
+        target = model
+    module_name, attr = split_binding(target, "myplant:Room")
+    module = import_module(module_name, spec_dir, "plant")
+    cls = getattr(module, attr, None)
+    if cls is None:
+        classes = [n for n, v in vars(module).items() if _is_plant(v)]
+        close = did_you_mean(attr, classes)
+        raise BindingError(
+            f"plant '{target}' does not resolve: module '{module_name}' has no '{attr}'",
+            hint=close,
+        )
+    if not _is_plant(cls):
+        raise BindingError(
+            f"'{target}' is not a plant",
+            hint="a plant is a class derived from redcube.plants.Plant",
+        )
+    return cls
+
+
+def _is_plant(obj: object) -> bool:
+    return isinstance(obj, type) and issubclass(obj, Plant) and obj is not Plant
