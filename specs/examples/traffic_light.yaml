@@ -16,6 +16,11 @@ assumptions:
     meaning: the speed limit of the road (50 km/h)
     travel_per_step: [controller]
 
+# The world is not simulated: the scenario lists the button presses, the lamps are recorded.
+plant:
+  model: scripted
+  scenario: scenarios/traffic_light.yaml
+
 devices:
   B1:
     kind: real_receptor
