@@ -36,6 +36,7 @@ depend on the seed and the scenario only, never on when or how often a device is
 from __future__ import annotations
 
 import bisect
+import json
 import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -287,7 +288,9 @@ class _Reader:
         self.problems: list[Diagnostic] = []
         self.csv_files: dict[Path, _CsvTable | None] = {}
 
-    def error(self, path: Path_, message: str, *, key: bool = False, hint: str | None = None):
+    def error(
+        self, path: Path_, message: str, *, key: bool = False, hint: str | None = None
+    ) -> None:
         self.problems.append(self.doc.diag(path, message, key=key, hint=hint))
 
     def model(self, model: type[_Strict], data: Any, base: Path_) -> Any:
@@ -299,6 +302,7 @@ class _Reader:
             return None
 
     def read(self) -> Script:
+        """The whole document: seed and duration, then each device's timelines."""
         if not isinstance(self.doc.data, dict):
             self.error((), "a scenario is a mapping of seed, duration_s and devices")
             return Script()
@@ -310,6 +314,7 @@ class _Reader:
         return script
 
     def device(self, name: str, data: Any, recipes: dict[Channel, Recipe]) -> None:
+        """One device's channels, each a recipe in `recipes` when it checks."""
         path = ("devices", name)
         device = self.devices.get(name)
         if device is None:
@@ -329,6 +334,7 @@ class _Reader:
                     recipes[(name, channel)] = recipe
 
     def known_channel(self, device: SpecDevice, channel: str) -> bool:
+        """Whether `channel` is an output of `device` (else the reason is reported)."""
         if channel in device.outputs:
             return True
         path = ("devices", device.name, channel)
@@ -348,6 +354,7 @@ class _Reader:
         return False
 
     def channel(self, device: SpecDevice, channel: str, data: Any) -> Recipe | None:
+        """One output channel's timeline, checked against the channel's type."""
         path: Path_ = ("devices", device.name, channel)
         vtype = device.outputs[channel]
         where = f"{device.name}.{channel}"
@@ -364,7 +371,9 @@ class _Reader:
                 path,
                 f"the timeline of {where}: expected a mapping with one of "
                 + ", ".join(TIMELINE_KINDS),
-                hint=f"e.g. {{constant: {data}}}" if isinstance(data, (int, float, str)) else None,
+                hint=f"e.g. {{constant: {json.dumps(data)}}}"
+                if isinstance(data, (int, float, str))
+                else None,
             )
             return None
         kind = self.timeline_kind(path, where, data)
@@ -374,6 +383,7 @@ class _Reader:
         return _Channel(self, path, where, vtype, data).build(kind, timeline)
 
     def timeline_kind(self, path: Path_, where: str, data: dict[str, Any]) -> str | None:
+        """The one timeline kind `data` gives, or None (reported, or an unknown key)."""
         kinds = [k for k in data if k in TIMELINE_KINDS]
         if not kinds:
             if all(k == "initial" for k in data):
@@ -453,11 +463,13 @@ class _Channel:
             return False, None
 
     def initial(self) -> tuple[bool, Any]:
+        """The value before the first step or row: `initial`, or the type's default."""
         if "initial" not in self.data:
             return True, default_value(self.vtype)
         return self.value(("initial",), self.data["initial"])
 
     def build(self, kind: str, timeline: _Timeline) -> Recipe | None:
+        """The recipe of the timeline's one kind, or None when its problems were reported."""
         build = {
             "steps": self.steps,
             "constant": self.constant,
@@ -565,6 +577,7 @@ class _Channel:
         return lambda rng: Random(every, draw, rng)
 
     def draw(self, kind: str, spec: _Random, given: dict[str, Any]) -> Draw | None:
+        """How uniform numbers become the channel's values (uniform, Bernoulli, a choice)."""
         if kind in ("float", "int"):
             return self.uniform(spec, given)
         if kind == "bool":
@@ -590,12 +603,16 @@ class _Channel:
         if low > high:
             self.error(("random", "min"), f"min {low} is greater than max {high}")
             return None
+        if not math.isfinite(high - low):
+            self.error(("random", "min"), f"min {low} and max {high} are too far apart")
+            return None
         if self.vtype.kind == "int":
             span = high - low + 1
             return lambda u: [min(low + int(x * span), high) for x in u]
         return lambda u: [float(low + (high - low) * x) for x in u]
 
     def choices(self, spec: _Random) -> list[str]:
+        """The enum values a random timeline picks among (default: all the declared ones)."""
         if spec.values is None:
             return list(self.vtype.values)
         if not spec.values:
@@ -687,10 +704,10 @@ class _CsvTable:
         previous = -math.inf
         for number, cells in self.rows:
             if len(cells) <= max(t_col, v_col):
-                at = Location(self.file, number, len(cells) and cells[-1][0])
-                problems.append(
-                    Diagnostic(at, f"row has {len(cells)} cells; the header has {len(self.header)}")
-                )
+                at = Location(self.file, number, cells[-1][0])
+                n, wanted = len(cells), len(self.header)
+                message = f"row has {n} cell{'' if n == 1 else 's'}; the header has {wanted}"
+                problems.append(Diagnostic(at, message))
             else:
                 t, problem = _csv_time(cells[t_col][1], previous)
                 value, bad = _csv_value(channel.vtype, cells[v_col][1])

@@ -521,6 +521,55 @@ BAD = [
         [("s.yaml:3:46", "every_s: Input should be greater than or equal to 0.001", None)],
     ),
     (
+        "a bare value",
+        "devices:\n  button:\n    pressed: true\n",
+        None,
+        [
+            (
+                "s.yaml:3:14",
+                "the timeline of button.pressed: expected a mapping with one of steps, constant, "
+                "pulse, csv, random",
+                "e.g. {constant: true}",
+            )
+        ],
+    ),
+    (
+        "initial with a constant",
+        "devices:\n  probe:\n    temp: {constant: 1.0, initial: 0.0}\n",
+        None,
+        [
+            (
+                "s.yaml:3:27",
+                "'initial' is the value before the first step or row; a constant timeline has none",
+                None,
+            )
+        ],
+    ),
+    (
+        "random for a vector",
+        "devices:\n  probe:\n    v: {random: {min: 0, max: 1, every_s: 1}}\n",
+        None,
+        [
+            (
+                "s.yaml:3:17",
+                "a random timeline gives float, int, bool, enum, not vector[3] [m]",
+                None,
+            )
+        ],
+    ),
+    (
+        "random bool with min",
+        "devices:\n  button:\n    pressed: {random: {min: 0, every_s: 1}}\n",
+        None,
+        [("s.yaml:3:24", "random bool takes p, not 'min'", None)],
+    ),
+    (
+        "CSV row too short",
+        "devices:\n  probe:\n    temp: {csv: {file: data.csv}}\n",
+        "t,temp\n0,1.5\n1\n",
+        [("data.csv:3:1", "row has 1 cell; the header has 2", None)],
+    ),
+    (
         "unknown key",
         "devices:\n  button:\n    pressed: {stpes: []}\n",
         None,
