@@ -115,8 +115,11 @@ def _channel_problems(
     at = ("devices", device, side)
     verb = "takes" if side == "inputs" else "gives"
     problems = []
+    meant = set()  # declared channels an unknown one was probably meant to be
     for ch in spec:
         if ch not in plant:
+            close = [c for c in plant if c not in spec and did_you_mean(ch, [c])]
+            meant.update(close[:1])
             problems.append(
                 Problem(
                     at + (ch,),
@@ -126,6 +129,8 @@ def _channel_problems(
                 )
             )
     for ch, vtype in plant.items():
+        if ch in meant:
+            continue
         if ch not in spec:
             problems.append(
                 Problem(

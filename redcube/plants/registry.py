@@ -10,6 +10,7 @@ imported that no one declared.
 from __future__ import annotations
 
 import importlib.metadata
+import re
 from pathlib import Path
 
 from redcube.plants.base import Plant
@@ -22,6 +23,10 @@ BUILTIN = {
 }
 """The plants that ship with redcube, by model name."""
 
+_FORM = re.compile(
+    r"^[A-Za-z_][A-Za-z0-9_]*(?:(?:\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_]*)?$"
+)
+
 
 def plant_names() -> dict[str, str]:
     """Every registered model name with the `module:Class` it stands for."""
@@ -33,6 +38,11 @@ def plant_names() -> dict[str, str]:
 
 def plant_for(model: str, spec_dir: Path | None) -> type[Plant]:
     """The plant class `model` names; BindingError (message and hint) when there is none."""
+    if not _FORM.match(model):
+        raise BindingError(
+            f"plant model '{model}' is neither a plant's name nor module:Class",
+            hint="e.g. conveyor_cell, scripted, or myplant:Room for myplant.py beside the spec",
+        )
     names = plant_names()
     target = names.get(model)
     if target is None:

@@ -158,7 +158,7 @@ PlantName = Annotated[str, StringConstraints(pattern=PLANT_MODEL)]
 
 
 class PlantModel(_Strict):
-    model: PlantName = Field(
+    model: str = Field(
         description="the world: conveyor_cell, scripted, a registered name, or module:Class"
     )
     scenario: str | None = Field(None, description="scenario file, relative to the spec")
