@@ -32,6 +32,7 @@ def check_system(system: ir.System) -> tuple[list[Diagnostic], list[str]]:
     """Diagnostics and derived facts for a System whose parts all built."""
     diagnostics: list[Diagnostic] = []
     facts: list[str] = list(time_facts(system))
+    facts += plant_facts(system)
     for sub in system.subsystems():
         d, f = check_subsystem(sub, system.file)
         diagnostics += d
@@ -178,6 +179,22 @@ def _can_end(b: ir.Behaviour, atoms: list[Atom], frozen: list[Atom], env: dict) 
         if analysis.evaluate(b.terminal, {**base, **values}):
             return True
     return False
+
+
+def plant_facts(system: ir.System) -> Iterator[str]:
+    """What the run will drive the devices with."""
+    plant, names = system.plant, ", ".join(system.devices)
+    if plant is None:
+        return
+    if plant.implicit:
+        yield (
+            f"devices {names} run on the scripted plant (the spec names no plant): every "
+            "receptor channel holds its type's default"
+        )
+    elif names:
+        yield f"devices {names} fit plant '{plant.model}'"
+    else:
+        yield f"plant '{plant.model}' has no device of this spec"
 
 
 def time_facts(system: ir.System) -> Iterator[str]:
