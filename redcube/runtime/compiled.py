@@ -6,16 +6,21 @@ returns what it wants committed; it never writes shared state itself.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
+
+import numpy as np
+import pinocchio as pin
 
 from redcube.errors import RunError
 from redcube.expr.bound import buffers_tested, compile_predicate, getter, refs_of
 from redcube.expr.render import to_unicode
+from redcube.runtime.faults import describe, shorten, source_file, user_line, values_text
 from redcube.runtime.values import copy_value
 from redcube.spec import ir
-from redcube.spec.types import conforms
+from redcube.spec.types import ValueType, conforms
 
 Getter = Callable[[Any], Any]
 
@@ -56,6 +61,114 @@ class _Unwritten(Exception):
         self.where = where
 
 
+class WriteRefused(Exception):
+    """A value refused on its way to a field of memory or of an output buffer (raised
+    inside a step by the field's checker, located once by the step)."""
+
+    def __init__(self, target: str, name: str, value: Any, problem: str, origin: str) -> None:
+        super().__init__(problem)
+        self.target, self.name, self.value = target, name, value
+        self.problem, self.origin = problem, origin
+
+
+Checker = Callable[[Any], Any]
+"""A field's write check: returns the value when it fits the field, else raises WriteRefused."""
+
+_F64 = np.dtype(np.float64)
+_U8 = np.dtype(np.uint8)
+_ndarray, _SE3, _isfinite = np.ndarray, pin.SE3, math.isfinite
+
+
+def write_checker(vtype: ValueType, refuse: Checker) -> Checker:
+    """The check of every value written to a field of type `vtype`, made once per field.
+
+    A fast path accepts, in a few hundred nanoseconds at most, the common representation
+    of each kind (a finite Python float, a float64 array of the declared size whose sum is
+    finite, a pinocchio.SE3 equal to itself, which NaN and infinity never are); anything
+    else goes to `refuse`, which decides with `conforms` (so the fast path need only be
+    sound, never complete) and raises when the value does not fit.
+    """
+    kind = vtype.kind
+    if kind == "float":
+
+        def check(v: Any) -> Any:
+            if (type(v) is float and v - v == 0.0) or type(v) is int:
+                return v
+            return refuse(v)
+
+    elif kind == "int":
+
+        def check(v: Any) -> Any:
+            return v if type(v) is int else refuse(v)
+
+    elif kind == "bool":
+
+        def check(v: Any) -> Any:
+            return v if type(v) is bool else refuse(v)
+
+    elif kind == "enum":
+        values = frozenset(vtype.values)
+
+        def check(v: Any) -> Any:
+            return v if type(v) is str and v in values else refuse(v)
+
+    elif kind == "vector" and vtype.size:
+        shape = (vtype.size,)
+
+        def check(v: Any) -> Any:
+            if (
+                type(v) is _ndarray
+                and v.shape == shape
+                and v.dtype is _F64
+                and _isfinite(sum(v.tolist()))
+            ):
+                return v
+            return refuse(v)
+
+    elif kind == "pose":
+
+        def check(v: Any) -> Any:
+            return v if type(v) is _SE3 and v.isApprox(v) else refuse(v)
+
+    elif kind == "image" and vtype.shape:
+        image_shape = tuple(vtype.shape)
+
+        def check(v: Any) -> Any:
+            if type(v) is _ndarray and v.dtype is _U8 and v.shape == image_shape:
+                return v
+            return refuse(v)
+
+    elif kind == "any":
+        return _same
+    else:
+        return refuse
+    return check
+
+
+def field_checker(vtype: ValueType, target: str, name: str, origin: str = "") -> Checker:
+    """The check of the values written to field `name` of `target` (memory or an output
+    buffer): the value back when it fits `vtype`, else WriteRefused naming the field and
+    `origin` (the block result it came from, if any)."""
+    return write_checker(vtype, _refuser(vtype, target, name, origin))
+
+
+def _same(value: Any) -> Any:
+    """The check of a value known to fit (a constant, checked when the spec was loaded)."""
+    return value
+
+
+def _refuser(vtype: ValueType, target: str, name: str, origin: str) -> Checker:
+    """The slow path of a field's check: `conforms` decides; a misfit raises WriteRefused."""
+
+    def refuse(value: Any) -> Any:
+        problem = conforms(vtype, value)
+        if problem is None:
+            return value
+        raise WriteRefused(target, name, value, problem, origin)
+
+    return refuse
+
+
 class _Block:
     __slots__ = ("use", "fn", "args", "outputs", "where", "params")
 
@@ -65,11 +178,18 @@ class _Block:
         self.params = dict(use.params)
         self.args = [(port, getter(ref), ref) for port, ref in use.inputs.items()]
         self.outputs = list(use.outputs.items())
-        self.where = f"block '{use.id}' ({use.call}) of {sub}.{behaviour}"
+        self.where = f"{sub}.{behaviour}: block '{use.id}' ({use.call})"
 
 
 class _Transition:
-    def __init__(self, tr: ir.Transition, behaviour: str, sub: str) -> None:
+    def __init__(
+        self,
+        tr: ir.Transition,
+        behaviour: str,
+        sub: str,
+        fields: Mapping[str, ir.Field],
+        origins: Mapping[str, str],
+    ) -> None:
         self.tr = tr
         self.target = tr.target
         self.blocks = [_Block(b, behaviour, sub) for b in tr.blocks]
@@ -78,7 +198,10 @@ class _Transition:
         self.when_after = tr.when is not None and any(
             r.kind == "local" and r.name in own for r in refs_of(tr.when)
         )
-        self.assigns = [(f, _source(s)) for f, s in tr.assigns.items()]
+        self.assigns = [
+            (f, _source(s), _checker(s, fields[f].vtype, tr.target, f, origins))
+            for f, s in tr.assigns.items()
+        ]
 
 
 def _source(source: ir.Source) -> Getter:
@@ -88,26 +211,62 @@ def _source(source: ir.Source) -> Getter:
     return getter(source)
 
 
+def _checker(
+    source: ir.Source, vtype: ValueType, target: str, name: str, origins: Mapping[str, str]
+) -> Checker:
+    """The write check of one `set:` entry; `origins` names the block behind each result."""
+    if isinstance(source, ir.Constant):
+        return _same
+    origin = origins.get(source.name, "") if source.kind == "local" else ""
+    return field_checker(vtype, target, name, origin)
+
+
+def _origins(transitions: tuple[ir.Transition, ...]) -> list[dict[str, str]]:
+    """For each transition function, the block results it may read (its own and earlier
+    ones of the behaviour), each as "result 'port' of block 'id' (call)"."""
+    known: dict[str, str] = {}
+    out = []
+    for tr in transitions:
+        for use in tr.blocks:
+            for port, local in use.outputs.items():
+                known[local] = f"result '{port}' of block '{use.id}' ({use.call})"
+        out.append(dict(known))
+    return out
+
+
 class _Behaviour:
-    def __init__(self, b: ir.Behaviour, sub: str) -> None:
+    def __init__(
+        self, b: ir.Behaviour, sub: str, targets: Mapping[str, Mapping[str, ir.Field]]
+    ) -> None:
         self.b = b
         self.name = b.name
+        self.where = f"{sub}.{b.name}"
         self.initial = compile_predicate(b.initial)
         self.terminal = compile_predicate(b.terminal)
-        self.transitions = [_Transition(t, b.name, sub) for t in b.transitions]
+        self.transitions = [
+            _Transition(t, b.name, sub, targets[t.target], origins)
+            for t, origins in zip(b.transitions, _origins(b.transitions), strict=True)
+        ]
         self.consumes = tuple(sorted(b.reads_buffers()))
 
 
 class SubsystemRunner:
     """Runs one subsystem's behaviour loop over its own state."""
 
-    def __init__(self, sub: ir.Subsystem, *, check_contracts: bool = False) -> None:
+    def __init__(
+        self, sub: ir.Subsystem, *, check_contracts: bool = False, check_writes: bool = True
+    ) -> None:
+        """`check_contracts` checks every block's results (`--debug`); the checks of the
+        values written to memory and output buffers are always on, and `check_writes`
+        exists only so that benchmarks/interpreter.py can measure what they cost."""
         self.sub = sub
         self.name = sub.name
+        self.where = f"{sub.agent}.{sub.name}"
         self.period_ms = sub.period_ms
         self.check = check_contracts
-        self.behaviours = [_Behaviour(b, sub.name) for b in sub.behaviours.values()]
+        self.check_writes = check_writes
         self.targets = {"memory": sub.memory, **{n: b.fields for n, b in sub.outputs.items()}}
+        self.behaviours = [_Behaviour(b, self.where, self.targets) for b in sub.behaviours.values()]
         self.memory: dict[str, Any] = {n: copy_value(f.init) for n, f in sub.memory.items()}
         self.inputs: dict[str, dict[str, Any]] = {n: {} for n in sub.inputs}
         self.fresh: dict[str, bool] = {n: False for n in sub.inputs}
@@ -147,7 +306,7 @@ class SubsystemRunner:
         try:
             ended = bool(behaviour.terminal(ctx))
         except KeyError as exc:
-            raise self._unwritten(exc, behaviour.name, "its terminal condition") from None
+            raise self._unwritten(exc, ctx, f"{behaviour.where}: its terminal condition") from None
         return StepResult(
             next_memory,
             writes,
@@ -180,7 +339,7 @@ class SubsystemRunner:
         try:
             values = {b.name: bool(b.initial(ctx)) for b in self.behaviours}
         except KeyError as exc:
-            raise self._unwritten(exc, "(selection)", "an initial condition") from None
+            raise self._unwritten(exc, ctx, f"{self.where}: an initial condition") from None
         holding = [b for b in self.behaviours if values[b.name]]
         atoms = self._atoms_text(ctx) if self.want_atoms or len(holding) != 1 else None
         if len(holding) != 1:
@@ -195,7 +354,7 @@ class SubsystemRunner:
                     "several initial conditions hold (" + ", ".join(b.name for b in holding) + ")"
                 )
             )
-            raise RunError(f"{self.name} at t = {ctx.t:.3f} s: {what}: {conds}; atoms: {atoms}")
+            raise RunError(f"t = {ctx.t:.3f} s: {self.where}: {what}: {conds}; atoms: {atoms}")
         return holding[0], values, atoms
 
     def _atoms_text(self, ctx: Ctx) -> str:
@@ -223,16 +382,26 @@ class SubsystemRunner:
                 self._call(block, ctx, behaviour)
             if tr.when is not None and tr.when_after and not tr.when(ctx):
                 return None
-            values = {f: src(ctx) for f, src in tr.assigns}
+            if self.check_writes:
+                return {f: check(src(ctx)) for f, src, check in tr.assigns}
+            return {f: src(ctx) for f, src, _ in tr.assigns}
+        except WriteRefused as exc:
+            raise self._bad_write(exc, ctx, behaviour) from None
         except _Unwritten as exc:
-            raise self._unwritten(exc.key, behaviour.name, exc.where) from None
+            raise self._unwritten(exc.key, ctx, exc.where) from None
         except KeyError as exc:
             raise self._unwritten(
-                exc, behaviour.name, f"the transition function to {tr.target}"
+                exc, ctx, f"{behaviour.where}: the transition function to {tr.target}"
             ) from None
-        if self.check:
-            self._check_assigns(tr, values, behaviour.name)
-        return values
+
+    def _bad_write(self, exc: WriteRefused, ctx: Ctx, behaviour: _Behaviour) -> RunError:
+        """The message of a refused write: when, where, what, which value, and from where."""
+        return RunError(
+            f"t = {ctx.t:.3f} s: {behaviour.where}: refused to write "
+            f"{exc.target}.{exc.name} = {shorten(exc.value)}"
+            + (f" ({exc.origin})" if exc.origin else "")
+            + f": {exc.problem}"
+        )
 
     def _call(self, block: _Block, ctx: Ctx, behaviour: _Behaviour) -> None:
         try:
@@ -245,31 +414,43 @@ class SubsystemRunner:
             result = block.fn(**kwargs)
         except RunError:
             raise
-        except Exception as exc:
-            raise RunError(f"{block.where} raised {type(exc).__name__}: {exc}") from exc
+        except (Exception, SystemExit) as exc:
+            raise self._raised(block, ctx, kwargs, exc) from None
         if self.check:
-            self._check_result(block, result)
+            self._check_result(block, result, ctx.t)
         loc = ctx.locals
         try:
             for port, local in block.outputs:
                 loc[local] = result[port]
         except (KeyError, TypeError):
-            self._check_result(block, result)
+            self._check_result(block, result, ctx.t)
             raise
 
-    def _check_result(self, block: _Block, result: Any) -> None:
+    def _raised(
+        self, block: _Block, ctx: Ctx, kwargs: dict[str, Any], exc: BaseException
+    ) -> RunError:
+        line = user_line(exc, [source_file(block.fn) or ""])
+        return RunError(
+            f"t = {ctx.t:.3f} s: {block.where} raised {describe(exc)}"
+            + (f"\n  given: {values_text(kwargs)}" if kwargs else "")
+            + (f"\n  at {line}" if line else "")
+        )
+
+    def _check_result(self, block: _Block, result: Any, t: float) -> None:
+        """A block's result against its declaration (`--debug`): a dict of exactly the
+        declared results, each of its declared type (finite, see `conforms`)."""
         decl = block.use.decl
         assert decl is not None
+        where = f"t = {t:.3f} s: {block.where}"
         if not isinstance(result, dict):
             raise RunError(
-                f"{block.where} returned {type(result).__name__}, not a dict of "
-                f"{', '.join(decl.writes)}"
+                f"{where} returned {type(result).__name__}, not a dict of {', '.join(decl.writes)}"
             )
         if set(result) != set(decl.writes):
             missing = sorted(set(decl.writes) - set(result))
             extra = sorted(set(result) - set(decl.writes))
             raise RunError(
-                f"{block.where} broke its contract: "
+                f"{where} broke its contract: "
                 + (f"missing {', '.join(missing)}" if missing else "")
                 + ("; " if missing and extra else "")
                 + (f"undeclared {', '.join(extra)}" if extra else "")
@@ -277,19 +458,13 @@ class SubsystemRunner:
         for port, vtype in decl.writes.items():
             problem = conforms(vtype, result[port])
             if problem:
-                raise RunError(f"{block.where} broke its contract: result '{port}': {problem}")
+                raise RunError(f"{where} broke its contract: result '{port}': {problem}")
 
-    def _check_assigns(self, tr: _Transition, values: dict[str, Any], behaviour: str) -> None:
-        fields = self.targets[tr.target]
-        for name, value in values.items():
-            problem = conforms(fields[name].vtype, value)
-            if problem:
-                raise RunError(f"{self.name}.{behaviour}: {tr.target}.{name}: {problem}")
-
-    def _unwritten(self, exc: KeyError, behaviour: str, what: str) -> RunError:
+    def _unwritten(self, exc: KeyError, ctx: Ctx, where: str) -> RunError:
+        """The message of a read of a buffer never written; `where` names the reader."""
         missing = exc.args[0] if exc.args else "?"
         empty = [b for b, v in self.inputs.items() if not v]
         return RunError(
-            f"{self.name}.{behaviour}: {what} reads '{missing}', which was never written"
+            f"t = {ctx.t:.3f} s: {where} reads '{missing}', which was never written"
             + (f" (empty input buffers: {', '.join(empty)})" if empty else "")
         )

@@ -159,46 +159,93 @@ def literal(vtype: ValueType, data: Any) -> Any:
 
 
 def conforms(vtype: ValueType, value: Any) -> str | None:
-    """None when a run-time value fits the type, else a short description of the mismatch."""
+    """None when a run-time value fits the type, else a short description of the mismatch.
+
+    Fitting means the run-time representation of the module docstring, and for enums a
+    declared value; a float, every element of a vector and a pose's translation and
+    rotation must also be finite, since a NaN or an infinity is never a measurement or a
+    command, and passed on it would poison every value computed from it.
+    """
     kind = vtype.kind
     if kind == "any":
         return None
-    if kind == "float":
-        ok = isinstance(value, (float, int, np.floating, np.integer)) and not isinstance(
-            value, bool
-        )
-        return None if ok else f"expected float, got {type(value).__name__}"
-    if kind == "int":
-        ok = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
-        return None if ok else f"expected int, got {type(value).__name__}"
-    if kind == "bool":
-        return (
-            None
-            if isinstance(value, (bool, np.bool_))
-            else f"expected bool, got {type(value).__name__}"
-        )
-    if kind == "enum":
-        if not isinstance(value, str):
-            return f"expected an enum value (str), got {type(value).__name__}"
-        if vtype.values and value not in vtype.values:
-            return f"expected one of {', '.join(vtype.values)}, got {value!r}"
-        return None
-    if kind == "pose":
-        return (
-            None
-            if isinstance(value, pin.SE3)
-            else f"expected pinocchio.SE3, got {type(value).__name__}"
-        )
-    if kind == "vector":
-        if not isinstance(value, np.ndarray) or value.ndim != 1:
-            return f"expected a 1-D numpy array, got {type(value).__name__}"
-        if vtype.size and value.shape[0] != vtype.size:
-            return f"expected {vtype.size} elements, got {value.shape[0]}"
-        return None
-    if kind == "image":
-        if not isinstance(value, np.ndarray) or value.dtype != np.uint8 or value.ndim != 3:
-            return "expected a uint8 (H, W, 3) numpy array"
-        if vtype.shape and tuple(value.shape) != tuple(vtype.shape):
-            return f"expected shape {vtype.shape}, got {value.shape}"
-        return None
+    check = _CONFORMS.get(kind)
+    return None if check is None else check(vtype, value)
+
+
+def _float_conforms(vtype: ValueType, value: Any) -> str | None:
+    if isinstance(value, bool) or not isinstance(value, (float, int, np.floating, np.integer)):
+        return f"expected float, got {type(value).__name__}"
+    if isinstance(value, (float, np.floating)) and not np.isfinite(value):
+        return f"expected a finite float, got {float(value)!r}"
     return None
+
+
+def _int_conforms(vtype: ValueType, value: Any) -> str | None:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        return f"expected int, got {type(value).__name__}" + (
+            f" {float(value)!r}" if isinstance(value, (float, np.floating)) else ""
+        )
+    return None
+
+
+def _bool_conforms(vtype: ValueType, value: Any) -> str | None:
+    if isinstance(value, (bool, np.bool_)):
+        return None
+    return f"expected bool, got {type(value).__name__}"
+
+
+def _enum_conforms(vtype: ValueType, value: Any) -> str | None:
+    if not isinstance(value, str):
+        return f"expected an enum value (str), got {type(value).__name__}"
+    if vtype.values and value not in vtype.values:
+        return f"expected one of {', '.join(vtype.values)}, got {value!r}"
+    return None
+
+
+def _pose_conforms(vtype: ValueType, value: Any) -> str | None:
+    if not isinstance(value, pin.SE3):
+        return f"expected pinocchio.SE3, got {type(value).__name__}"
+    for part in ("translation", "rotation"):
+        if not np.all(np.isfinite(getattr(value, part))):
+            return f"expected a finite pose, its {part} has {_first_bad(getattr(value, part))}"
+    return None
+
+
+def _vector_conforms(vtype: ValueType, value: Any) -> str | None:
+    if not isinstance(value, np.ndarray) or value.ndim != 1:
+        return f"expected a 1-D numpy array, got {type(value).__name__}" + (
+            f" of shape {value.shape}" if isinstance(value, np.ndarray) else ""
+        )
+    if vtype.size and value.shape[0] != vtype.size:
+        return f"expected {vtype.size} elements, got {value.shape[0]}"
+    if value.dtype.kind not in "fiu":
+        return f"expected an array of numbers, got dtype {value.dtype}"
+    if not np.all(np.isfinite(value)):
+        return f"expected finite elements, got {_first_bad(value)}"
+    return None
+
+
+def _image_conforms(vtype: ValueType, value: Any) -> str | None:
+    if not isinstance(value, np.ndarray) or value.dtype != np.uint8 or value.ndim != 3:
+        return "expected a uint8 (H, W, 3) numpy array"
+    if vtype.shape and tuple(value.shape) != tuple(vtype.shape):
+        return f"expected shape {vtype.shape}, got {value.shape}"
+    return None
+
+
+def _first_bad(array: np.ndarray) -> str:
+    """'nan at [2]': the first element that is not finite, and where."""
+    index = tuple(int(i) for i in np.argwhere(~np.isfinite(array))[0])
+    return f"{float(array[index])!r} at [{', '.join(map(str, index))}]"
+
+
+_CONFORMS = {
+    "float": _float_conforms,
+    "int": _int_conforms,
+    "bool": _bool_conforms,
+    "enum": _enum_conforms,
+    "pose": _pose_conforms,
+    "vector": _vector_conforms,
+    "image": _image_conforms,
+}
