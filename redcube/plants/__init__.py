@@ -20,6 +20,7 @@ from redcube.plants.base import (
     receptor,
 )
 from redcube.plants.registry import BUILTIN, plant_for, plant_names
+from redcube.spec.source import did_you_mean
 
 __all__ = [
     "BUILTIN",
@@ -31,6 +32,7 @@ __all__ = [
     "Problem",
     "SpecDevice",
     "channel",
+    "did_you_mean",
     "effector",
     "receptor",
     "plant_for",

@@ -47,8 +47,9 @@ class DeviceDecl:
     (gives `outputs`).
 
     `periods` are the device periods (ms) the plant can serve; None means any whole number
-    of milliseconds. `params` names the device parameters the plant reads (None: it reads
-    none and refuses any); each maps to a line saying what it is, for the messages.
+    of milliseconds. `params` names the device parameters the plant reads, each with a line
+    saying what it is; a spec's device parameter not named is refused (`{}`: the plant reads
+    none). None: the plant does not check them.
     """
 
     kind: str

@@ -76,12 +76,13 @@ def _device_problems(
     problems = []
     if decl.periods is not None and device.period_ms not in decl.periods:
         served = ", ".join(f"{p} ms" for p in decl.periods)
+        nearest = min(decl.periods, key=lambda p: (abs(p - device.period_ms), p))
         problems.append(
             Problem(
                 at + ("period_ms",),
                 f"plant '{model}' serves device '{name}' every {served}, "
                 f"not every {device.period_ms} ms",
-                hint=f"period_ms: {decl.periods[0]}",
+                hint=f"period_ms: {nearest}",
             )
         )
     for side in ("inputs", "outputs"):

@@ -9,6 +9,7 @@ or the plant raising, a value breaking its type, Ctrl-C.
 from __future__ import annotations
 
 import json
+import math
 import os
 import sys
 import time
@@ -95,11 +96,13 @@ def plant_request(system: ir.System, options: RunOptions) -> tuple[type[Plant], 
         has_images = any(
             f.vtype.kind == "image" for d in system.devices.values() for f in d.outputs.values()
         )
-        if not cls.supports_video or not has_images:
+        if not cls.supports_video:
+            raise _refuse("--video", f"plant '{plant.model}' cannot film a run")
+        if not has_images:
             raise _refuse(
                 "--video",
-                f"plant '{plant.model}' cannot film this run"
-                + ("" if has_images else ": the spec has no camera (no image channel)"),
+                f"plant '{plant.model}' cannot film this run: the spec has no camera "
+                "(no device with an image channel)",
             )
     scenario = Path(plant.scenario) if plant.scenario else None
     if options.scenario is not None:
@@ -175,7 +178,7 @@ def run_system(
         seed = run.plant_seed
     report = build_report(system, run.interp, run.outcome, run.wall_s, seed, run.plant_summary)
     if options.report is not None:
-        options.report.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+        options.report.write_text(json.dumps(json_safe(report), indent=2) + "\n", encoding="utf-8")
     return RunResult(run.outcome, report)
 
 
@@ -272,6 +275,20 @@ class _Run:
     def _fail(self, message: str) -> None:
         if self.outcome.reason != "error":
             self.outcome = RunOutcome("error", self.outcome.t_ms, message)
+
+
+def json_safe(value: Any) -> Any:
+    """`value` with whatever JSON cannot hold made into text: a plant's summary may hold a
+    set or a NaN, and the report must still be written (and be valid JSON)."""
+    if isinstance(value, dict):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if value is None or isinstance(value, (str, int, float)):
+        return value
+    return repr(value)
 
 
 def _plant_seed(plant: Plant) -> int:

@@ -117,6 +117,7 @@ class Builder:
             }
             agents[agent_name] = ir.Agent(agent_name, subs, agent.meaning)
         base = math.gcd(*periods.values()) if periods else 1
+        self.base_step_ms = base
         return ir.System(
             name=self.model.name,
             file=self.doc.file,
@@ -200,6 +201,7 @@ class Builder:
             params=plant.params,
             devices=spec_devices(self.devices),
             scenario=Path(plant.scenario) if plant.scenario else None,
+            base_step_ms=self.base_step_ms,
             spec_file=self.doc.file,
         )
         for problem in check_plant_use(cls, plant.model, request):

@@ -108,7 +108,7 @@ def test_a_plant_raising_in_its_constructor_ends_with_the_report(tmp_path: Path)
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        (["--video", "v.mp4"], "--video: error: plant 'scripted' cannot film this run"),
+        (["--video", "v.mp4"], "--video: error: plant 'scripted' cannot film a run"),
         (["--gui"], "--gui: error: plant 'scripted' has no window to show"),
         (["--scenario", "nowhere.yaml"], "nowhere.yaml: error: scenario file not found"),
     ],

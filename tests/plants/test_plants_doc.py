@@ -51,10 +51,12 @@ def blocks() -> list[Block]:
 
 
 def merged(base: Any, extra: Any) -> Any:
-    """`base` with the mappings of `extra` merged in, key by key."""
+    """`base` with the mappings of `extra` merged in, key by key; a key set to null in
+    `extra` is removed."""
     if not (isinstance(base, dict) and isinstance(extra, dict)):
         return extra
-    return {**base, **{k: merged(base.get(k), v) for k, v in extra.items()}}
+    out = {**base, **{k: merged(base.get(k), v) for k, v in extra.items()}}
+    return {k: v for k, v in out.items() if not (k in extra and extra[k] is None)}
 
 
 def write(block: Block, folder: Path) -> None:
@@ -118,9 +120,17 @@ def test_the_console_examples_print_what_the_doc_shows(tmp_path: Path, monkeypat
 def test_the_report_holds_the_summary_the_doc_shows(doc_folder: Path) -> None:
     assert run("redcube run tank.yaml --report tank.json --quiet", doc_folder)[0] == 0
     report = json.loads((doc_folder / "tank.json").read_text(encoding="utf-8"))
-    (shown,) = [json.loads(b.body) for b in blocks() if b.lang == "json"]
+    shown = [json.loads(b.body) for b in blocks() if b.lang == "json"][0]
     assert report["plant"] == shown
     assert report["outcome"] == "duration" and report["sim_time_s"] == 600.0
+
+
+def test_the_replay_on_the_scripted_plant_records_what_the_doc_shows(doc_folder: Path) -> None:
+    code, _ = run("redcube run tank_replay.yaml --report replay.json --quiet", doc_folder)
+    assert code == 0
+    report = json.loads((doc_folder / "replay.json").read_text(encoding="utf-8"))
+    shown = [json.loads(b.body) for b in blocks() if b.lang == "json"][1]
+    assert report["plant"] == shown and report["sim_time_s"] == 60.0
 
 
 def test_a_plant_that_raises_still_gets_its_report(doc_folder: Path) -> None:
