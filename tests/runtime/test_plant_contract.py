@@ -151,3 +151,26 @@ def test_the_base_class_has_a_default_for_every_optional_method() -> None:
         plant.sense("S1")
     with pytest.raises(NotImplementedError, match="does not implement advance"):
         plant.advance(1)
+
+
+def test_the_report_is_valid_json_whatever_the_summary_holds(tmp_path: Path) -> None:
+    import json
+
+    from redcube.runtime.session import RunOptions, run_system
+
+    (tmp_path / "odd.py").write_text(
+        PLANT.replace("class Counting", "class Odd")
+        + "\n    def summary(self):\n"
+        + "        return {'seen': {1, 2}, 'gain': float('nan'), 'when': __import__('datetime')}\n"
+    )
+    from helpers import HERE
+
+    (tmp_path / "blocks_for_tests.py").write_text((HERE / "blocks_for_tests.py").read_text())
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SPEC.replace("plant_for_contract:Counting", "odd:Odd"))
+    report = tmp_path / "report.json"
+    system = check_spec(spec).system
+    run_system(system, RunOptions(duration_s=0.03, report=report))
+    data = json.loads(report.read_text(), parse_constant=lambda c: pytest.fail(c))
+    assert data["plant"]["seen"] == "{1, 2}" and data["plant"]["gain"] == "nan"
+    assert data["plant"]["when"].startswith("<module 'datetime'")
