@@ -132,6 +132,7 @@ class ConveyorCell:
             yaw_deg=draw.yaw_deg,
             lateral_m=draw.lateral_m,
             mass_kg=mass,
+            belt_speed_mps=float(belt.speed),
             rgb=draw.rgb,
         )
         self.cubes.append(record)

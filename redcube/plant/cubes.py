@@ -64,6 +64,7 @@ class CubeRecord:
     yaw_deg: float
     lateral_m: float
     mass_kg: float
+    belt_speed_mps: float | None = None  # the belt's speed when the cube was spawned
     outcome: str = "on_belt"
     final: bool = False
     end_s: float | None = None

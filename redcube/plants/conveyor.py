@@ -252,7 +252,6 @@ def _cube(record: dict[str, Any]) -> dict[str, Any]:
         "t_release_s": record["release_s"],
         "grasp_error_mm": record["grasp_error_mm"],
     }
-    out.update(
-        {k: v for k, v in record.items() if k in ("yaw_deg", "lateral_m", "mass_kg", "end_s")}
-    )
+    kept = ("yaw_deg", "lateral_m", "mass_kg", "belt_speed_mps", "end_s")
+    out.update({k: v for k, v in record.items() if k in kept})
     return out
