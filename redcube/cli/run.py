@@ -47,7 +47,7 @@ def run(
     ] = False,
 ) -> None:
     """Execute SPEC with the multi-rate interpreter (against its plant, if it has one)."""
-    result = check_spec(spec)
+    result = check_spec(spec, load_code=True)
     if not result.ok or result.system is None:
         print_diagnostics(result.diagnostics)
         err.print(f"{spec}: invalid spec, nothing was run", markup=False)

@@ -12,10 +12,18 @@ from __future__ import annotations
 import importlib.metadata
 import re
 from pathlib import Path
+from typing import Any
 
-from redcube.plants.base import Plant
-from redcube.spec.bindings import PLANTS_GROUP, BindingError, import_module, split_binding
+from redcube.plants.base import Plant, PlantRequest
+from redcube.spec.bindings import (
+    PLANTS_GROUP,
+    BindingError,
+    import_module,
+    local_file,
+    split_binding,
+)
 from redcube.spec.source import did_you_mean
+from redcube.spec.static import StaticError, StaticPlant, names_defined, read_plant
 
 BUILTIN = {
     "conveyor_cell": "redcube.plants.conveyor:ConveyorCellPlant",
@@ -36,8 +44,12 @@ def plant_names() -> dict[str, str]:
     return names
 
 
-def plant_for(model: str, spec_dir: Path | None) -> type[Plant]:
-    """The plant class `model` names; BindingError (message and hint) when there is none."""
+def plant_for(model: str, spec_dir: Path | None, *, load: bool = True) -> type[Plant]:
+    """The plant class `model` names; BindingError (message and hint) when there is none.
+
+    With `load` false, a plant in a file beside the spec is not imported: the class returned
+    stands for it with what its source declares (`redcube.spec.static`), and cannot run.
+    """
     if not _FORM.match(model):
         raise BindingError(
             f"plant model '{model}' is neither a plant's name nor module:Class",
@@ -56,6 +68,9 @@ def plant_for(model: str, spec_dir: Path | None) -> type[Plant]:
             )
         target = model
     module_name, attr = split_binding(target, "myplant:Room")
+    local = None if load else local_file(module_name, spec_dir, "plant")
+    if local is not None:
+        return _static_plant(target, module_name, attr, local)
     module = import_module(module_name, spec_dir, "plant")
     cls = getattr(module, attr, None)
     if cls is None:
@@ -71,6 +86,35 @@ def plant_for(model: str, spec_dir: Path | None) -> type[Plant]:
             hint="a plant is a class derived from redcube.plants.Plant",
         )
     return cls
+
+
+class SourcePlant(Plant):
+    """A plant class read from its source, not imported: validate checks a spec against
+    what it declares. `source` is what was read; it cannot run."""
+
+    source: StaticPlant
+
+    def __init__(self, request: PlantRequest) -> None:
+        raise RuntimeError("a plant read from its source cannot run; load the spec with its code")
+
+
+def _static_plant(target: str, module_name: str, attr: str, path: Path) -> type[Plant]:
+    try:
+        found = read_plant(path, attr)
+    except KeyError:
+        raise BindingError(
+            f"plant '{target}' does not resolve: module '{module_name}' has no '{attr}'",
+            hint=did_you_mean(attr, names_defined(path)),
+        ) from None
+    except StaticError as exc:
+        raise BindingError(f"plant '{target}': {exc.message}", hint=exc.hint) from None
+    if found is None:
+        raise BindingError(
+            f"'{target}' is not a plant",
+            hint="a plant is a class derived from redcube.plants.Plant",
+        )
+    attrs: dict[str, Any] = {**found.flags, "devices": found.devices or {}, "source": found}
+    return type(found.name, (SourcePlant,), attrs)
 
 
 def _is_plant(obj: object) -> bool:

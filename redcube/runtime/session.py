@@ -125,17 +125,25 @@ def plant_request(system: ir.System, options: RunOptions) -> tuple[type[Plant], 
         base_step_ms=system.base_step_ms,
         spec_file=system.file,
     )
-    if options.scenario is not None:  # the spec's own scenario was checked by validate
-        problems = check_plant_use(cls, plant.model, request)
-        if problems:
-            raise SpecError([_diagnostic(system, p) for p in problems])
+    # Again, with the plant's own code (validate reads a plant beside the spec from its
+    # source) and the scenario this run reads.
+    problems = check_plant_use(cls, plant.model, request)
+    if problems:
+        raise SpecError([_diagnostic(system, p) for p in problems])
     return cls, request
 
 
 def _diagnostic(system: ir.System, problem: Problem | Diagnostic) -> Diagnostic:
+    """A plant's problem located in the spec (read again: the System keeps no positions)."""
     if isinstance(problem, Diagnostic):
         return problem
-    return Diagnostic(Location(system.file), problem.message, hint=problem.hint)
+    from redcube.spec.source import load_yaml
+
+    try:
+        doc = load_yaml(system.file)
+    except SpecError:
+        return Diagnostic(Location(system.file), problem.message, hint=problem.hint)
+    return doc.diag(problem.path, problem.message, key=problem.key, hint=problem.hint)
 
 
 def start_plant(cls: type[Plant], request: PlantRequest) -> Plant:

@@ -55,9 +55,18 @@ def split_binding(call: str, example: str) -> tuple[str, str]:
     return module_name, attr
 
 
-def resolve_binding(call: str, spec_dir: Path | None) -> tuple[Any, BlockDecl]:
-    """The function and its block declaration for `call`; BindingError when it does not resolve."""
+def resolve_binding(
+    call: str, spec_dir: Path | None, *, load: bool = True
+) -> tuple[Any, BlockDecl]:
+    """The function and its block declaration for `call`; BindingError when it does not resolve.
+
+    With `load` false, a block in a file beside the spec is not imported: its declaration is
+    read from the file's source and the function is None (see `redcube.spec.static`).
+    """
     module_name, attr = split_binding(call, "redcube.agents.a1.control:object_in_gripper")
+    local = None if load else local_file(module_name, spec_dir, "block")
+    if local is not None:
+        return None, _static_block(call, module_name, attr, local)
     module = import_module(module_name, spec_dir, "block")
     if not hasattr(module, attr):
         names = [n for n, v in vars(module).items() if declaration(v) is not None]
@@ -74,6 +83,49 @@ def resolve_binding(call: str, spec_dir: Path | None) -> tuple[Any, BlockDecl]:
             hint="only functions decorated with @redcube.blocks.transition_block can be bound",
         )
     return fn, decl
+
+
+def local_file(module_name: str, spec_dir: Path | None, what: str) -> Path | None:
+    """The file beside the spec a binding's module names, when it is one (and may be)."""
+    _refuse_private(module_name, what)
+    if module_name.split(".")[0] == "redcube" or _declared(module_name) or spec_dir is None:
+        return None
+    path = _local_path(spec_dir, module_name)
+    if path is not None and _standard(module_name):
+        raise BindingError(
+            f"'{path.name}' beside the spec has the name of a standard Python module "
+            f"('{module_name.split('.')[0]}')",
+            hint="rename the file",
+        )
+    return path
+
+
+def _refuse_private(module_name: str, what: str) -> None:
+    if any(part.startswith("_") for part in module_name.split(".")):
+        raise BindingError(
+            f"module '{module_name}' is private: a {what} module's name may not start with '_'"
+        )
+
+
+def _static_block(call: str, module_name: str, attr: str, path: Path) -> BlockDecl:
+    from redcube.spec.static import StaticError, names_defined, read_block
+
+    try:
+        decl = read_block(path, attr)
+    except KeyError:
+        close = difflib.get_close_matches(attr, names_defined(path), n=1, cutoff=0.6)
+        raise BindingError(
+            f"binding '{call}' does not resolve: module '{module_name}' has no block '{attr}'",
+            hint=f"did you mean '{module_name}:{close[0]}'?" if close else None,
+        ) from None
+    except StaticError as exc:
+        raise BindingError(f"block '{call}': {exc.message}", hint=exc.hint) from None
+    if decl is None:
+        raise BindingError(
+            f"'{call}' is not a transition block",
+            hint="only functions decorated with @redcube.blocks.transition_block can be bound",
+        )
+    return decl
 
 
 def declared_modules() -> tuple[str, ...]:
@@ -94,6 +146,7 @@ def import_module(module_name: str, spec_dir: Path | None, what: str) -> ModuleT
 
     `what` ('block', 'plant') words the messages.
     """
+    _refuse_private(module_name, what)
     if module_name.split(".")[0] == "redcube" or _declared(module_name):
         return _import_installed(module_name, what)
     if spec_dir is not None:

@@ -37,9 +37,10 @@ P = tuple[str | int, ...]
 class Builder:
     """Builds one System from a validated SpecModel and its located document."""
 
-    def __init__(self, model: SpecModel, doc: LocatedDoc) -> None:
+    def __init__(self, model: SpecModel, doc: LocatedDoc, *, load_code: bool = False) -> None:
         self.model = model
         self.doc = doc
+        self.load_code = load_code  # import the files beside the spec (only to run it)
         self.diagnostics: list[Diagnostic] = []
         self.broken: set[tuple[str, str]] = set()  # (subsystem, buffer) already reported
         self.spec_dir = (
@@ -184,10 +185,10 @@ class Builder:
     def checked_plant(self, plant: ir.Plant) -> ir.Plant:
         from redcube.plants.base import PlantRequest, spec_devices
         from redcube.plants.checking import check_plant_use
-        from redcube.plants.registry import plant_for
+        from redcube.plants.registry import SourcePlant, plant_for
 
         try:
-            cls = plant_for(plant.model, self.spec_dir)
+            cls = plant_for(plant.model, self.spec_dir, load=self.load_code)
         except BindingError as exc:
             self.error(("plant", "model"), exc.message, exc.hint)
             return plant
@@ -204,12 +205,18 @@ class Builder:
             base_step_ms=self.base_step_ms,
             spec_file=self.doc.file,
         )
+        deferred = None
+        if issubclass(cls, SourcePlant):  # read from its source: its code checks at run time
+            methods = cls.source.code_methods
+            deferred = ", ".join(f"{m}()" for m in methods) if methods else None
+            if cls.source.devices is None:
+                return dataclasses.replace(plant, cls=cls, deferred=deferred)
         for problem in check_plant_use(cls, plant.model, request):
             if isinstance(problem, Diagnostic):
                 self.diagnostics.append(problem)
             else:
                 self.error(problem.path, problem.message, problem.hint, key=problem.key)
-        return dataclasses.replace(plant, cls=cls)
+        return dataclasses.replace(plant, cls=cls, deferred=deferred)
 
     def assumptions(self) -> dict[str, ir.Assumption]:
         out = {}
@@ -757,7 +764,7 @@ class BehaviourBuilder:
 
     def block(self, bm: BlockModel, path: P) -> ir.BlockUse | None:
         try:
-            fn, decl = resolve_binding(bm.call, self.b.spec_dir)
+            fn, decl = resolve_binding(bm.call, self.b.spec_dir, load=self.b.load_code)
         except BindingError as exc:
             self.b.error(path + ("call",), exc.message, hint=exc.hint)
             self.incomplete = True

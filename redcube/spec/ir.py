@@ -180,13 +180,15 @@ class Assumption:
 class Plant:
     """The world the devices live in: `cls` is the plant class `model` names (None when it
     did not resolve); `implicit` when the spec names no plant and its devices run on the
-    scripted plant."""
+    scripted plant; `deferred` names the methods of a plant read from its source that
+    only a run can call (they check the spec when it starts)."""
 
     model: str
     scenario: str | None  # resolved path, or None
     params: Mapping[str, Any]
     cls: type | None = None
     implicit: bool = False
+    deferred: str | None = None  # the plant's methods validate could not run (its code)
 
 
 @dataclass(frozen=True)

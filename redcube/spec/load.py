@@ -39,8 +39,12 @@ class CheckResult:
         return not self.errors
 
 
-def check_spec(path: str | Path) -> CheckResult:
-    """Load, build and check a spec; user mistakes become diagnostics, never exceptions."""
+def check_spec(path: str | Path, *, load_code: bool = False) -> CheckResult:
+    """Load, build and check a spec; user mistakes become diagnostics, never exceptions.
+
+    No code of the user's runs unless `load_code`: blocks and plants in files beside the
+    spec are read from their source. Running a spec needs `load_code` (as `load_spec`).
+    """
     name = str(path)
     try:
         doc = load_yaml(path)
@@ -58,7 +62,7 @@ def check_spec(path: str | Path) -> CheckResult:
         model = validate_model(SpecModel, doc)
     except SpecError as exc:
         return CheckResult(name, None, sorted_diagnostics(exc.diagnostics))
-    builder = Builder(model, doc)
+    builder = Builder(model, doc, load_code=load_code)
     system = builder.build()
     diagnostics = list(builder.diagnostics)
     if not any(d.severity == "error" for d in diagnostics):
@@ -69,8 +73,9 @@ def check_spec(path: str | Path) -> CheckResult:
 
 
 def load_spec(path: str | Path) -> ir.System:
-    """The checked System of a valid spec; SpecError (with every diagnostic) otherwise."""
-    result = check_spec(path)
+    """The checked System of a valid spec, with its code loaded to run; SpecError (with
+    every diagnostic) otherwise."""
+    result = check_spec(path, load_code=True)
     if not result.ok or result.system is None:
         raise SpecError(result.diagnostics)
     return result.system

@@ -5,7 +5,10 @@ Each spec under `bad/` starts with a line
     # expect: [FILE:]LINE:COL: error: MESSAGE [| hint: HINT]
 
 naming the one error `redcube validate` must print: in the spec itself, or in the file
-FILE beside it (a scenario, a CSV). `{here}` stands for the corpus folder.
+FILE beside it (a scenario, a CSV). `{here}` stands for the corpus folder. A spec whose
+line says `# expect at run:` is wrong in a way only the plant's code can tell (validate
+runs none): validate passes it, and `redcube run` refuses it, before anything runs, with
+that error.
 """
 
 from __future__ import annotations
@@ -20,9 +23,11 @@ from redcube.cli.main import app
 from redcube.spec.load import check_spec
 
 HERE = Path(__file__).resolve().parent / "bad"
-SPECS = sorted(p for p in HERE.glob("*.yaml") if ".scenario" not in p.name)
+_ALL = sorted(p for p in HERE.glob("*.yaml") if ".scenario" not in p.name)
+AT_RUN = [p for p in _ALL if p.read_text(encoding="utf-8").startswith("# expect at run:")]
+SPECS = [p for p in _ALL if p not in AT_RUN]
 _EXPECT = re.compile(
-    r"^# expect: (?:(?P<file>[\w.]+):)?(?P<line>\d+):(?P<col>\d+): error: "
+    r"^# expect(?: at run)?: (?:(?P<file>[\w.]+):)?(?P<line>\d+):(?P<col>\d+): error: "
     r"(?P<message>.+?)(?: \| hint: (?P<hint>.+))?$"
 )
 
@@ -34,7 +39,22 @@ def _expected(spec: Path) -> re.Match[str]:
 
 
 def test_the_corpus_is_large_enough() -> None:
-    assert len(SPECS) >= 15
+    assert len(SPECS) >= 15 and AT_RUN
+
+
+@pytest.mark.parametrize("spec", AT_RUN, ids=lambda p: p.stem)
+def test_a_fault_only_the_plant_s_code_shows_is_refused_when_the_run_starts(
+    spec: Path, tmp_path: Path
+) -> None:
+    e = _expected(spec)
+    checked = CliRunner().invoke(app, ["validate", str(spec)])
+    assert checked.exit_code == 0, checked.output
+    assert "when the spec runs (validate runs no code of yours)" in checked.output
+    report = tmp_path / "report.json"
+    result = CliRunner().invoke(app, ["run", str(spec), "--report", str(report)])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert f"{spec}:{e['line']}:{e['col']}: error: {e['message']}" in result.output
+    assert "nothing was run" in result.output and not report.exists()
 
 
 @pytest.mark.parametrize("spec", SPECS, ids=lambda p: p.stem)

@@ -202,14 +202,18 @@ def test_started_with_bad_params_it_refuses() -> None:
         room(tau_s=-1)
 
 
-def test_validate_locates_a_bad_param_in_the_spec(tmp_path: Path) -> None:
+def test_a_bad_param_is_located_in_the_spec_when_the_run_starts(tmp_path: Path) -> None:
+    """room.py's check() is code, which validate does not run; `redcube run` does, first."""
     for name in FILES:
         shutil.copy(EXAMPLES / name, tmp_path / name)
     spec = tmp_path / "thermostat.yaml"
     text = spec.read_text(encoding="utf-8")
     spec.write_text(text.replace("tau_s: 900.0", "tau_s: .nan"), encoding="utf-8")
     line = text.splitlines().index("    tau_s: 900.0") + 1
-    result = CliRunner().invoke(app, ["validate", str(spec)])
+    checked = CliRunner().invoke(app, ["validate", str(spec)])
+    assert checked.exit_code == 0 and "its check() runs when the spec runs" in checked.output
+    report = tmp_path / "report.json"
+    result = CliRunner().invoke(app, ["run", str(spec), "--report", str(report)])
     assert result.exit_code == 1
     assert f"thermostat.yaml:{line}:12: error: tau_s must be finite, not nan" in result.output
-    assert "Traceback" not in result.output
+    assert "Traceback" not in result.output and not report.exists()

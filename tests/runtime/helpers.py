@@ -21,7 +21,7 @@ def write_spec(tmp_path: Path, text: str, name: str = "spec.yaml") -> Path:
 
 
 def load(path: Path):
-    result = check_spec(path)
+    result = check_spec(path, load_code=True)
     assert result.ok, "\n".join(d.render(False) for d in result.diagnostics)
     return result.system
 

@@ -105,7 +105,7 @@ def system(tmp_path: Path):
     (tmp_path / "plant_for_contract.py").write_text(PLANT)
     spec = tmp_path / "spec.yaml"
     spec.write_text(SPEC)
-    result = check_spec(spec)
+    result = check_spec(spec, load_code=True)
     assert result.ok, result.diagnostics
     return result.system
 
@@ -169,7 +169,7 @@ def test_the_report_is_valid_json_whatever_the_summary_holds(tmp_path: Path) -> 
     spec = tmp_path / "spec.yaml"
     spec.write_text(SPEC.replace("plant_for_contract:Counting", "odd:Odd"))
     report = tmp_path / "report.json"
-    system = check_spec(spec).system
+    system = check_spec(spec, load_code=True).system
     run_system(system, RunOptions(duration_s=0.03, report=report))
     data = json.loads(report.read_text(), parse_constant=lambda c: pytest.fail(c))
     assert data["plant"]["seen"] == "{1, 2}" and data["plant"]["gain"] == "nan"

@@ -1,4 +1,4 @@
-# expect: 4:16: error: plant 'plants_for_tests:BadDeclare' raised KeyError while declaring its devices: 'lamps' | hint: this is a fault of the plant's code
+# expect at run: 4:16: error: plant 'plants_for_tests:BadDeclare' raised KeyError while declaring its devices: 'lamps' | hint: this is a fault of the plant's code
 redcube: 1
 name: u
 plant: {model: plants_for_tests:BadDeclare}
