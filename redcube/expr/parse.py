@@ -11,6 +11,7 @@ unresolved until `redcube.expr.scope` binds them against a subsystem's declarati
 from __future__ import annotations
 
 import ast
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -177,8 +178,19 @@ def _convert(node: ast.AST, cols: _Cols) -> Node:
             raise ExprError("attribute access is allowed only as buffer.field", col)
         return Name(col, node.value.id, node.attr)
     if isinstance(node, ast.Constant):
-        if isinstance(node.value, (bool, int, float, str)) and node.value is not Ellipsis:
-            return Const(col, node.value)
+        value = node.value
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 2**63:
+            raise ExprError(
+                "integer out of range: a number in a condition is below 2^63 in size", col
+            )
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ExprError(
+                "number out of range: a number in a condition must be finite",
+                col,
+                hint="the largest float is about 1.8e308",
+            )
+        if isinstance(value, (bool, int, float, str)) and value is not Ellipsis:
+            return Const(col, value)
         raise ExprError(f"constant {node.value!r} is not allowed", col)
     if isinstance(node, ast.Call):
         return _call(node, col)

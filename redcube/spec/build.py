@@ -166,19 +166,30 @@ class Builder:
         return self.checked_plant(ir.Plant(plant.model, scenario, dict(plant.params)))
 
     def scenario_path(self, text: str) -> str | None:
-        base = self.spec_dir or Path.cwd()
+        """The scenario file the spec names: a .yaml file in the spec's folder or below it
+        (a spec cannot make redcube read, or quote, any other file)."""
+        base = (self.spec_dir or Path.cwd()).resolve()
+        where = ("plant", "scenario")
+        if not text.endswith((".yaml", ".yml")):
+            self.error(where, f"scenario file '{text[:80]}' is not a .yaml file")
+            return None
         try:
             path = (base / text).resolve()
-            found = path.is_file()
+            inside = path.is_relative_to(base)
+            found = inside and path.is_file()
         except (OSError, ValueError) as exc:
-            self.error(("plant", "scenario"), f"scenario path is not usable: {exc}")
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            self.error(where, f"scenario path is not usable: {reason}")
+            return None
+        if not inside:
+            self.error(
+                where,
+                "the scenario file must lie in the spec's folder or below it",
+                hint="copy it beside the spec, or give it with redcube run --scenario",
+            )
             return None
         if not found:
-            self.error(
-                ("plant", "scenario"),
-                f"scenario file '{text}' not found",
-                hint=f"looked for {path}",
-            )
+            self.error(where, f"scenario file '{text}' not found", hint=f"looked for {path}")
             return None
         return str(path)
 

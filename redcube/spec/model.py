@@ -10,15 +10,31 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    field_validator,
+    model_validator,
+)
 
 IDENT = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Ident = Annotated[str, StringConstraints(pattern=IDENT)]
 FieldKind = Literal["float", "int", "bool", "enum", "pose", "vector", "image"]
 
+MAX_PERIOD_MS = 3_600_000
+"""The longest time step: an hour."""
+MAX_VECTOR = 4096
+"""The longest vector a field may declare."""
+MAX_IMAGE_SIDE = 8192
+"""The largest image height or width."""
+MAX_ENUM_VALUES = 256
+
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    # strict: a number is a number (`period_ms: "10"` or `true` is refused, not converted)
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True, strict=True)
 
 
 class FieldModel(_Strict):
@@ -26,9 +42,13 @@ class FieldModel(_Strict):
 
     type: FieldKind = Field(description="value type")
     unit: str | None = Field(None, description="physical unit, e.g. m, rad, m/s")
-    size: int | None = Field(None, gt=0, description="vector length (vector only)")
-    values: list[Ident] | None = Field(None, description="the enum's values (enum only)")
-    shape: list[Annotated[int, Field(gt=0)]] | None = Field(None, description="image H, W, 3")
+    size: int | None = Field(None, gt=0, le=MAX_VECTOR, description="vector length (vector only)")
+    values: list[Ident] | None = Field(
+        None, max_length=MAX_ENUM_VALUES, description="the enum's values (enum only)"
+    )
+    shape: list[Annotated[int, Field(gt=0, le=MAX_IMAGE_SIDE)]] | None = Field(
+        None, description="image H, W, 3"
+    )
     init: Any = Field(None, description="initial value (memory); {period_ratio: [a, b]} for ints")
     symbol: str | None = Field(None, description="LaTeX symbol for the formal description")
     meaning: str | None = Field(None, description="what the field means, in words")
@@ -47,7 +67,9 @@ class FieldModel(_Strict):
                 raise ValueError("enum values must be distinct")
         elif self.values is not None:
             raise ValueError("'values' is for enum fields only")
-        if self.shape is not None and (self.type != "image" or len(self.shape) != 3):
+        if self.shape is not None and (
+            self.type != "image" or len(self.shape) != 3 or self.shape[2] != 3
+        ):
             raise ValueError("'shape' is for image fields only, as [height, width, 3]")
         if self.type == "image" and self.init is not None:
             raise ValueError("an image field has no initial value")
@@ -126,7 +148,7 @@ class BehaviourModel(_Strict):
 
 class SubsystemModel(_Strict):
     kind: Literal["control", "virtual_effector", "virtual_receptor"]
-    period_ms: int = Field(gt=0, description="time step in integer milliseconds")
+    period_ms: int = Field(gt=0, le=MAX_PERIOD_MS, description="time step in integer milliseconds")
     period_reason: str | None = Field(None, description="why this time step")
     symbol: str | None = None
     meaning: str | None = None
@@ -145,7 +167,7 @@ class DeviceModel(_Strict):
     """A real effector or real receptor of the plant."""
 
     kind: Literal["real_effector", "real_receptor"]
-    period_ms: int = Field(gt=0)
+    period_ms: int = Field(gt=0, le=MAX_PERIOD_MS)
     symbol: str | None = None
     meaning: str | None = None
     inputs: dict[Ident, FieldModel] = Field(default_factory=dict, description="what it takes")
@@ -179,6 +201,14 @@ class SpecModel(_Strict):
     """A whole system: agents, the real devices and the plant they act in."""
 
     redcube: Literal[1] = Field(description="spec format version")
+
+    @field_validator("redcube", mode="before")
+    @classmethod
+    def _version_is_a_number(cls, value: Any) -> Any:
+        if isinstance(value, bool):
+            raise ValueError("the format version is the number 1, not a boolean")
+        return value
+
     name: Ident
     description: str | None = None
     assumptions: dict[Ident, AssumptionModel] = Field(default_factory=dict)

@@ -9,6 +9,7 @@ quickly and in bounded memory.
 from __future__ import annotations
 
 import difflib
+import re
 import types
 import typing
 from collections.abc import Iterable, Sequence
@@ -42,6 +43,60 @@ _STANDARD_SCALARS = {
 _MAP = "tag:yaml.org,2002:map"
 _SEQ = "tag:yaml.org,2002:seq"
 _TIMESTAMP = "tag:yaml.org,2002:timestamp"
+_INT = "tag:yaml.org,2002:int"
+_STR = "tag:yaml.org,2002:str"
+_FLOAT_12 = re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)[eE][-+]?[0-9]{1,3}$")
+_FLOAT = "tag:yaml.org,2002:float"
+MAX_NUMBER_CHARS = 40
+"""Longer numbers are refused before conversion (Python's own limit is 4300 digits)."""
+INT_LIMIT = 2**63
+"""Integers of this size or more are refused: every integer of a spec fits in 64 bits."""
+
+
+def number_problem(text: str, is_int: bool) -> tuple[str, str | None] | None:
+    """Why a plain scalar that YAML 1.1 reads as a number is refused, or None.
+
+    Numbers must be what they look like: YAML 1.1's octal (`010` is 8), sexagesimal
+    (`1:30` is 90) and underscored (`1_0` is 10) forms are refused with a hint, and so are
+    numbers too long or too large to be meant.
+    """
+    body = text.lstrip("+-")
+    if len(text) > MAX_NUMBER_CHARS:
+        return (
+            f"number of {len(text)} characters: too long to be meant",
+            "a spec's numbers are short",
+        )
+    if ":" in body:
+        return f"'{text}' is read as a base-60 number by YAML 1.1", "quote it if it is text"
+    if "_" in body:
+        return f"'{text}' has an underscore", f"write {text.replace('_', '')}"
+    if is_int:
+        if len(body) > 1 and body[0] == "0" and body[1].isdigit():
+            return (
+                f"'{text}' has a leading zero (YAML 1.1 reads it as octal)",
+                f"write {text[: len(text) - len(body)]}{body.lstrip('0') or '0'}",
+            )
+        if body.lower().startswith("0b"):
+            return f"'{text}' is a binary number", "write it in decimal"
+        try:
+            value = int(text, 0)
+        except ValueError:
+            return None
+        if abs(value) >= INT_LIMIT:
+            return f"integer {text} is out of range (below 2^63 in size)", None
+        return None
+    low = body.lower()
+    if low in (".inf", ".nan"):
+        return None
+    try:
+        value = float(text.replace("_", ""))
+    except ValueError:
+        return None
+    if value in (float("inf"), float("-inf")):
+        return f"number {text} is out of range (at most about 1.8e308)", None
+    return None
+
+
 _BOOL = "tag:yaml.org,2002:bool"
 
 
@@ -123,6 +178,14 @@ class _Builder:
         if node.tag not in _STANDARD_SCALARS:
             self._bad_tag(node)
             return None
+        if node.tag == _STR and node.style is None and _FLOAT_12.match(node.value):
+            return float(node.value)  # `1e5`: a float in YAML 1.2, a string to PyYAML's 1.1
+        if node.tag in (_INT, _FLOAT) and node.style is None:
+            problem = number_problem(node.value, node.tag == _INT)
+            if problem is not None:
+                message, hint = problem
+                self.errors.append(Diagnostic(_loc(self.file, node.start_mark), message, hint=hint))
+                return None
         try:
             return self.constructor.construct_object(node, deep=True)
         except (yaml.YAMLError, ValueError, TypeError) as exc:
@@ -424,7 +487,11 @@ def pydantic_diagnostics(
             # Point at the key of the mapping that lacks it: `c:` rather than its first child.
             location = doc.locate(owner, key=True)
         else:
-            message = err["msg"]
+            message = (
+                _strict_message(kind, err.get("input"))
+                or _bound_message(kind, err.get("ctx") or {}, err.get("input"))
+                or err["msg"]
+            )
             if message.startswith("Value error, "):
                 message = message[len("Value error, ") :]
             where = ".".join(str(p) for p in path if not isinstance(p, int))
@@ -436,6 +503,58 @@ def pydantic_diagnostics(
         seen.add((location, message))
         out.append(Diagnostic(location, message, hint=hint))
     return out
+
+
+_EXPECTED = {
+    "int_type": "a whole number",
+    "float_type": "a number",
+    "bool_type": "true or false",
+    "string_type": "text",
+}
+
+
+def _strict_message(kind: str, value: Any) -> str | None:
+    """A type mismatch in the user's words: what was expected, and what was written."""
+    expected = _EXPECTED.get(kind)
+    if expected is None:
+        return None
+    if isinstance(value, bool):
+        got = f"the boolean {str(value).lower()}"
+    elif isinstance(value, str):
+        got = f"the text '{value}'" + (
+            " (numbers are written without quotes)" if _looks_numeric(value) else ""
+        )
+    elif isinstance(value, float):
+        got = f"{value!r}" + (", which has a fractional part" if kind == "int_type" else "")
+    elif value is None:
+        got = "nothing (null)"
+    else:
+        got = f"a {type(value).__name__}"
+    return f"expected {expected}, got {got}"
+
+
+_BOUNDS = {
+    "less_than_equal": ("le", "at most"),
+    "less_than": ("lt", "less than"),
+    "greater_than_equal": ("ge", "at least"),
+    "greater_than": ("gt", "more than"),
+}
+
+
+def _bound_message(kind: str, ctx: dict[str, Any], value: Any) -> str | None:
+    if kind not in _BOUNDS:
+        return None
+    key, words = _BOUNDS[kind]
+    shown = value if not isinstance(value, str) or len(value) < 40 else value[:40] + "…"
+    return f"{shown} is out of range: {words} {ctx.get(key)}"
+
+
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _data_path(

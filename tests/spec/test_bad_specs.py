@@ -122,3 +122,38 @@ def test_huge_file_is_refused_before_parsing(tmp_path: Path) -> None:
 def test_binary_excerpt_prints_no_control_characters() -> None:
     _, output = _cli("validate", str(BAD / "binary_garbage.yaml"))
     assert not any(c in output for c in "\x00\x1a\x1b\r")
+
+
+HOSTILE = [p for p in BAD_FILES if p.stem.startswith("hostile_")]
+
+
+def test_hostile_inputs_cover_every_class() -> None:
+    assert len(HOSTILE) >= 15
+
+
+@pytest.mark.parametrize("path", HOSTILE, ids=lambda p: p.stem)
+@pytest.mark.parametrize("command", ["validate", "docs", "diagram", "run"])
+def test_hostile_spec_is_refused_by_every_command_quickly(
+    path: Path, command: str, tmp_path: Path
+) -> None:
+    args = [command, str(path)]
+    if command == "diagram":
+        args += ["--out", str(tmp_path / "out")]
+    elif command == "docs":
+        args += ["-o", str(tmp_path / "out.md")]
+    start = time.perf_counter()
+    code, output = _cli(*args)
+    elapsed = time.perf_counter() - start
+    assert code == 1 and "Traceback" not in output
+    (e,) = expectations(path)
+    assert f"{path}:{e.line}:{e.col}: error: {e.message}" in output
+    assert elapsed < 10.0  # a generous bound: the checker must never hang
+
+
+def test_user_text_is_printed_verbatim() -> None:
+    path = BAD / "hostile_emoji_code.yaml"
+    _, output = _cli("validate", str(path))
+    line = next(row for row in output.splitlines() if ":warning:" in row)
+    caret = output.splitlines()[output.splitlines().index(line) + 1]
+    assert line.strip() == "Run: {initial: ':warning: x > 1', terminal: false}"
+    assert line.index(":warning:") == caret.index("^")  # under the condition's first character

@@ -1,4 +1,4 @@
-# expect: 9:20: error: period_ms: Input should be a valid integer, got a number with a fractional part
+# expect: 9:20: error: period_ms: expected a whole number, got 2.5, which has a fractional part
 redcube: 1
 name: tiny
 agents:

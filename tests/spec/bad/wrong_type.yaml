@@ -1,4 +1,4 @@
-# expect: 9:20: error: period_ms: Input should be a valid integer, unable to parse string as an integer
+# expect: 9:20: error: period_ms: expected a whole number, got the text 'fast'
 redcube: 1
 name: tiny
 agents:

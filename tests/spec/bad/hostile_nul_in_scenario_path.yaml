@@ -1,0 +1,16 @@
+# expect: 4:36: error: scenario path is not usable: embedded null byte
+redcube: 1
+name: h
+plant: {model: scripted, scenario: "a\0b.yaml"}
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 10
+        memory:
+          v: {type: vector, size: 3}
+          n: {type: int, init: 0}
+          x: {type: float, init: 0.0}
+        behaviours:
+          Run: {initial: true, terminal: false}

@@ -1,0 +1,15 @@
+# expect: 11:35: error: size: 1000000000000 is out of range: at most 4096
+redcube: 1
+name: h
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 10
+        memory:
+          v: {type: vector, size: 1000000000000}
+          n: {type: int, init: 0}
+          x: {type: float, init: 0.0}
+        behaviours:
+          Run: {initial: true, terminal: false}
