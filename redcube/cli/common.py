@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import functools
 import sys
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import typer
 from rich.console import Console
@@ -22,6 +24,39 @@ def print_diagnostics(diagnostics: list[Diagnostic]) -> None:
     """Diagnostics to stderr as `file:line:col: severity: message`, excerpt and hint."""
     for d in diagnostics:
         err.print(d.render(), markup=False)
+
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def guarded(command: F) -> F:
+    """The CLI's last boundary: whatever a command meets that no inner boundary turned into
+    a diagnostic — a file system refusing a path, input too deep to process, a stray
+    sys.exit(), a bug — ends with one line on stderr and exit 1, never a traceback. Ctrl-C
+    and the command's own exit pass through."""
+
+    @functools.wraps(command)
+    def run(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return command(*args, **kwargs)
+        except (typer.Exit, typer.Abort, KeyboardInterrupt):
+            raise
+        except SystemExit as exc:  # someone's sys.exit(), not the command's own exit
+            err.print(f"error: the command was ended by sys.exit({exc.code})", markup=False)
+        except OSError as exc:
+            where = f": {str(exc.filename)[:200]}" if exc.filename else ""
+            err.print(f"error: {exc.strerror or exc}{where}", markup=False)
+        except (RecursionError, MemoryError) as exc:
+            err.print(f"error: the input is too large or too deeply nested ({type(exc).__name__})")
+        except Exception as exc:
+            err.print(
+                f"error: internal error (a bug in redcube, please report it): "
+                f"{type(exc).__name__}: {exc}",
+                markup=False,
+            )
+        raise typer.Exit(EXIT_INVALID)
+
+    return run  # type: ignore[return-value]
 
 
 def fail(message: str, code: int = EXIT_INVALID) -> typer.Exit:

@@ -8,8 +8,10 @@ from redcube import __version__
 from redcube.cli import diagram as diagram_cmd
 from redcube.cli import docs_cmd as docs_command
 from redcube.cli import run as run_cmd
+from redcube.cli import sweep as sweep_cmd
 from redcube.cli import trace_cmd
 from redcube.cli import validate as validate_cmd
+from redcube.cli.common import guarded
 
 app = typer.Typer(
     name="redcube",
@@ -35,9 +37,10 @@ def main(
     """redcube: embodied-agent control systems, checked, drawn, documented and running."""
 
 
-app.command("validate")(validate_cmd.validate)
-app.command("schema")(validate_cmd.schema)
-app.command("run")(run_cmd.run)
+app.command("validate")(guarded(validate_cmd.validate))
+app.command("schema")(guarded(validate_cmd.schema))
+app.command("run")(guarded(run_cmd.run))
 app.add_typer(trace_cmd.app, name="trace")
-app.command("diagram")(diagram_cmd.diagram)
-app.command("docs")(docs_command.docs)
+app.command("diagram")(guarded(diagram_cmd.diagram))
+app.command("docs")(guarded(docs_command.docs))
+app.add_typer(sweep_cmd.app, name="sweep")

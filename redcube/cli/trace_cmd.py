@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from redcube.cli.common import EXIT_INVALID, out, print_diagnostics
+from redcube.cli.common import EXIT_INVALID, guarded, out, print_diagnostics
 from redcube.errors import SpecError
 from redcube.runtime.trace import read_trace
 
@@ -16,6 +16,7 @@ app = typer.Typer(help="Read run traces.", no_args_is_help=True)
 
 
 @app.command("summary")
+@guarded
 def summary(
     trace: Annotated[Path, typer.Argument(help="A trace written by `redcube run --trace`.")],
     segments: Annotated[

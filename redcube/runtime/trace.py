@@ -80,7 +80,13 @@ class TraceSummary:
 def read_trace(path: str | Path) -> TraceSummary:
     """Behaviour timelines and counts of a trace file; SpecError when it is not one."""
     path = Path(path)
-    if not path.is_file():
+    try:
+        found = path.is_file()
+    except (OSError, ValueError) as exc:
+        raise SpecError(
+            [Diagnostic(Location(str(path)[:300]), f"trace path is not usable: {exc}")]
+        ) from None
+    if not found:
         raise SpecError([Diagnostic(Location(str(path)), "trace file not found")])
     summary: TraceSummary | None = None
     open_segments: dict[str, Segment] = {}

@@ -247,6 +247,10 @@ def _import_local(module_name: str, path: Path, spec_dir: Path, what: str) -> Mo
         raise
     except Exception as exc:  # a user's module failing to import is their error, reported
         raise BindingError(f"importing {what} module '{module_name}' failed: {exc}") from None
+    except SystemExit as exc:  # sys.exit() at import must not end redcube, silently
+        raise BindingError(
+            f"importing {what} module '{module_name}' failed: it called sys.exit({exc.code})"
+        ) from None
 
 
 def _load_private(module_name: str, path: Path) -> ModuleType:

@@ -403,11 +403,18 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedDoc:
 
 def load_yaml(path: str | Path, *, what: str = "spec") -> LocatedDoc:
     """Read and parse a user file; a missing, unreadable, huge or non-UTF-8 file is a SpecError."""
-    path = Path(path)
-    name = str(path)
-    if not path.exists():
+    name = str(path)[:300]
+    try:
+        path = Path(path)
+        exists, is_file = path.exists(), path.is_file()
+    except (OSError, ValueError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise SpecError(
+            [Diagnostic(Location(name), f"{what} path is not usable: {reason}")]
+        ) from None
+    if not exists:
         raise SpecError([Diagnostic(Location(name), f"{what} file not found")])
-    if not path.is_file():
+    if not is_file:
         raise SpecError([Diagnostic(Location(name), f"{what} path is not a file")])
     try:
         size = path.stat().st_size
@@ -488,7 +495,8 @@ def pydantic_diagnostics(
             location = doc.locate(owner, key=True)
         else:
             message = (
-                _strict_message(kind, err.get("input"))
+                _name_message(kind, err.get("ctx") or {}, err.get("input"))
+                or _strict_message(kind, err.get("input"))
                 or _bound_message(kind, err.get("ctx") or {}, err.get("input"))
                 or err["msg"]
             )
@@ -533,6 +541,13 @@ def _strict_message(kind: str, value: Any) -> str | None:
     return f"expected {expected}, got {got}"
 
 
+def _name_message(kind: str, ctx: dict[str, Any], value: Any) -> str | None:
+    if kind != "string_pattern_mismatch" or ctx.get("pattern") != r"^[A-Za-z_][A-Za-z0-9_]*$":
+        return None
+    shown = str(value)[:60]
+    return f"'{shown}' is not a name: letters, digits and _, not starting with a digit"
+
+
 _BOUNDS = {
     "less_than_equal": ("le", "at most"),
     "less_than": ("lt", "less than"),
@@ -546,7 +561,7 @@ def _bound_message(kind: str, ctx: dict[str, Any], value: Any) -> str | None:
         return None
     key, words = _BOUNDS[kind]
     shown = value if not isinstance(value, str) or len(value) < 40 else value[:40] + "…"
-    return f"{shown} is out of range: {words} {ctx.get(key)}"
+    return f"must be {words} {ctx.get(key)}, not {shown}"
 
 
 def _looks_numeric(text: str) -> bool:

@@ -81,9 +81,9 @@ def test_every_bad_range_is_reported_at_its_value(tmp_path: Path) -> None:
         ("belt:\n  speed_mps: {profile: constant}\n", "profile 'constant' needs 'value'"),
         ("cubes:\n  colors: []\n", "at least 1 item"),
         ("cubes:\n  size_m: [0.03, 0.05]\n  sizes_m: [0.03]\n", "either 'size_m'"),
-        ("camera:\n  dropout: 1.5\n", "dropout: Input should be less than 1"),
-        ("cubes:\n  colors:\n    - {name: red, rgb: [1, 0, 0], weight: 0}\n", "greater than 0"),
-        ("duration_s: -1\n", "duration_s: Input should be greater than 0"),
+        ("camera:\n  dropout: 1.5\n", "dropout: must be less than 1.0, not 1.5"),
+        ("cubes:\n  colors:\n    - {name: red, rgb: [1, 0, 0], weight: 0}\n", "weight: must be more than 0.0, not 0"),
+        ("duration_s: -1\n", "duration_s: must be more than 0, not -1"),
         ("belt:\n  speed_mps: {profile: zigzag}\n", "profile: Input should be"),
     ],
 )

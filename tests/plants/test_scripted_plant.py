@@ -458,7 +458,7 @@ BAD = [
         "negative time",
         "devices:\n  button:\n    pressed:\n      steps: [{t: -0.5, value: true}]\n",
         None,
-        [("s.yaml:4:19", "t: Input should be greater than or equal to 0", None)],
+        [("s.yaml:4:19", "t: must be at least 0.0, not -0.5", None)],
     ),
     (
         "missing CSV",
@@ -518,7 +518,7 @@ BAD = [
         "random too often",
         "devices:\n  probe:\n    temp: {random: {min: 0, max: 1, every_s: 0.0001}}\n",
         None,
-        [("s.yaml:3:46", "every_s: Input should be greater than or equal to 0.001", None)],
+        [("s.yaml:3:46", "every_s: must be at least 0.001, not 0.0001", None)],
     ),
     (
         "a bare value",

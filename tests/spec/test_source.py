@@ -107,8 +107,8 @@ def test_many_pydantic_errors_are_all_located(tmp_path: Path) -> None:
         "        kind: control\n        period_ms: 0\n        behaviours: {}\n"
     )
     got = {(d.location.line, d.location.col, d.message) for d in check_spec(path).diagnostics}
-    assert (2, 7, "name: String should match pattern '^[A-Za-z_][A-Za-z0-9_]*$'") in got
-    assert (8, 20, "period_ms: Input should be greater than 0") in got
+    assert (2, 7, "name: '3x' is not a name: letters, digits and _, not starting with a digit") in got
+    assert (8, 20, "period_ms: must be more than 0, not 0") in got
     assert (
         9,
         21,

@@ -1,7 +1,7 @@
 # expect: 4:49: error: plant 'plants_for_tests:Slow' reads no scenario file | hint: remove 'scenario'
 redcube: 1
 name: u
-plant: {model: plants_for_tests:Slow, scenario: plants_for_tests.py}
+plant: {model: plants_for_tests:Slow, scenario: times.scenario.yaml}
 devices:
   L1:
     kind: real_effector

@@ -1,4 +1,4 @@
-# expect: 11:35: error: size: 1000000000000 is out of range: at most 4096
+# expect: 11:35: error: size: must be at most 4096, not 1000000000000
 redcube: 1
 name: h
 agents:

@@ -1,4 +1,4 @@
-# expect: 9:20: error: period_ms: Input should be greater than 0
+# expect: 9:20: error: period_ms: must be more than 0, not -5
 redcube: 1
 name: tiny
 agents:

@@ -1,0 +1,57 @@
+"""The CLI's last boundary: nothing but Ctrl-C leaves a command as an exception."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from redcube.cli import diagram, docs_cmd, run, trace_cmd, validate
+from redcube.cli.main import app
+
+SPEC = str(Path(__file__).resolve().parents[2] / "specs" / "examples" / "counter.yaml")
+
+COMMANDS = [
+    (validate, "check_spec", ["validate", SPEC]),
+    (run, "check_spec", ["run", SPEC]),
+    (diagram, "check_spec", ["diagram", SPEC, "--out", "OUT"]),
+    (docs_cmd, "check_spec", ["docs", SPEC]),
+    (trace_cmd, "read_trace", ["trace", "summary", SPEC]),
+]
+FAULTS = [
+    ValueError("bad value"),
+    OSError(36, "File name too long", "x" * 400),
+    RecursionError("maximum recursion depth exceeded"),
+    MemoryError(),
+    SystemExit(0),
+    ZeroDivisionError("division by zero"),
+]
+
+
+@pytest.mark.parametrize(
+    ("module", "name", "args"), COMMANDS, ids=lambda c: getattr(c, "__name__", None)
+)
+@pytest.mark.parametrize("fault", FAULTS, ids=lambda f: type(f).__name__)
+def test_no_exception_leaves_a_command(
+    module, name: str, args: list[str], fault: BaseException, monkeypatch, tmp_path: Path
+) -> None:
+    def broken(*a: object, **k: object) -> None:
+        raise fault
+
+    monkeypatch.setattr(module, name, broken)
+    args = [str(tmp_path / "out") if a == "OUT" else a for a in args]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 1, result.output
+    assert isinstance(result.exception, SystemExit) or result.exception is None
+    assert "Traceback" not in result.output and "error:" in result.output
+    assert len(max(result.output.splitlines(), key=len)) < 400  # long names are cut
+
+
+def test_ctrl_c_is_not_swallowed(monkeypatch) -> None:
+    def interrupted(*a: object, **k: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(validate, "check_spec", interrupted)
+    result = CliRunner().invoke(app, ["validate", SPEC])
+    assert result.exit_code != 0 and result.exit_code != 1
