@@ -83,7 +83,7 @@ def test_every_bad_range_is_reported_at_its_value(tmp_path: Path) -> None:
         ("cubes:\n  size_m: [0.03, 0.05]\n  sizes_m: [0.03]\n", "either 'size_m'"),
         ("camera:\n  dropout: 1.5\n", "dropout: must be less than 1.0, not 1.5"),
         ("cubes:\n  colors:\n    - {name: red, rgb: [1, 0, 0], weight: 0}\n", "weight: must be more than 0.0, not 0"),
-        ("duration_s: -1\n", "duration_s: must be more than 0, not -1"),
+        ("duration_s: -1\n", "duration_s: must be more than 0.0, not -1"),
         ("belt:\n  speed_mps: {profile: zigzag}\n", "profile: Input should be"),
     ],
 )
