@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from redcube.cli.common import EXIT_INVALID, EXIT_OK, out, print_diagnostics
+from redcube.expr.proofs import DEFAULT_TIMEOUT_S, time_limit
 from redcube.spec.load import check_spec
 from redcube.spec.model import SpecModel
 
@@ -16,11 +17,22 @@ from redcube.spec.model import SpecModel
 def validate(
     specs: Annotated[list[Path], typer.Argument(help="Spec files to check.", metavar="SPEC...")],
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+    proof_timeout: Annotated[
+        float,
+        typer.Option(
+            "--proof-timeout",
+            min=0.01,
+            max=3600,
+            metavar="SECONDS",
+            help="Time limit of the solver for each subsystem's proofs.",
+        ),
+    ] = DEFAULT_TIMEOUT_S,
 ) -> None:
     """Check specs and prove what can be proved; exit 1 if any spec is invalid."""
     code = EXIT_OK
     for path in specs:
-        result = check_spec(path)
+        with time_limit(proof_timeout):
+            result = check_spec(path)
         print_diagnostics(result.diagnostics)
         n_err, n_warn = len(result.errors), len(result.warnings)
         if not result.ok:

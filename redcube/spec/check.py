@@ -105,10 +105,10 @@ def check_subsystem(
 
 def _proven_over(atoms: list[Atom], consts: list[str], fixed: dict[str, Any]) -> str:
     over = ", ".join(a.label for a in atoms)
-    text = f"proven for all values of {over}" if over else "proven: they read nothing that varies"
-    if consts:
-        text += "; memory never written: " + _constants_text(consts, fixed)
-    return text
+    never = f"memory never written: {_constants_text(consts, fixed)}" if consts else ""
+    if not over:
+        return f"proven; they read only {never}" if never else "proven: they read nothing"
+    return f"proven for all values of {over}" + (f"; {never}" if never else "")
 
 
 def _constants_text(names: list[str], fixed: dict[str, Any]) -> str:
@@ -389,9 +389,10 @@ class _Step:
 
     def reason(self, terminal: Any) -> str:
         reads = {v.ref.name for v in _vars(terminal) if v.ref.kind == "memory"}
-        if reads and not reads & self.written:
+        changed = sorted(reads & self.written)
+        if not changed:
             return "it does not change what that condition reads"
-        return "no value its steps can give what that condition reads makes it true"
+        return f"no value its steps give {', '.join(changed)} makes it true"
 
 
 def _vars(node: Any) -> list[Var]:

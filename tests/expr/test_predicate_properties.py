@@ -7,13 +7,15 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Any
 
+import z3
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from redcube.expr import analysis
 from redcube.expr.bound import Scope, bind, compile_predicate
 from redcube.expr.parse import Node, parse_predicate
+from redcube.expr.proofs import Budget, Prover, Situation, Unknown, check_selection, satisfiable
 from redcube.expr.render import to_latex, to_unicode
+from redcube.expr.smt import Vocabulary, encode
 from redcube.spec.types import ValueType
 
 MODES = ("FREE", "BUSY", "DONE")
@@ -146,9 +148,9 @@ class World:
         }
         return bool(eval(text, {"__builtins__": {}}, names))  # noqa: S307 (the test's oracle)
 
-    def env(self, node: Node) -> dict[tuple[str, str], Any]:
-        """The same situation as an assignment of the predicate's atoms."""
-        values = {
+    def values(self) -> dict[str, Any]:
+        """Every name with its value, as the solver's translation reads them."""
+        return {
             "a": self.a,
             "b": self.b,
             "mode": self.mode,
@@ -160,17 +162,21 @@ class World:
             "x_r.count": self.count,
             "x_e.ok": self.ok,
         }
-        out: dict[tuple[str, str], Any] = {}
-        for atom in analysis.atoms_of([node]):
-            kind, name = atom.key
-            if kind == "new":
-                out[atom.key] = {"x_r": self.fresh_r, "x_e": self.fresh_e}[name]
-            elif kind == "pair":
-                x, y = (values[v] for v in atom.names)
-                out[atom.key] = (x > y) - (x < y)
-            else:
-                out[atom.key] = values[name]
-        return out
+
+    def solver_value(self, node: Node) -> bool:
+        """The predicate's SMT formula with this world's values put in, simplified by z3."""
+        vocab = Vocabulary()
+        values = self.values()
+        fresh = {"x_r": self.fresh_r, "x_e": self.fresh_e}
+        formula = encode(
+            node,
+            vocab,
+            lambda v: vocab.value(v.ref.vtype, values[v.ref.dotted]),
+            lambda buf: vocab.value(ValueType("bool"), fresh[buf]),
+        )
+        result = z3.simplify(formula)
+        assert z3.is_true(result) or z3.is_false(result), result
+        return z3.is_true(result)
 
 
 WORLDS = st.builds(
@@ -203,7 +209,7 @@ def test_evaluation_agrees_with_python(text: str, worlds: list[World]) -> None:
         got = predicate(w.ctx())
         assert isinstance(got, bool)
         assert got == w.python(text), text
-        assert analysis.evaluate(node, w.env(node)) == got, text
+        assert w.solver_value(node) == got, text
 
 
 def _from_unicode(text: str) -> str:
@@ -241,14 +247,15 @@ def test_latex_form_is_balanced(text: str) -> None:
     assert "?" not in latex and "==" not in latex
 
 
-# -- the selection checker against brute force -----------------------------------------
+# -- the selection proofs against brute force ----------------------------------------
 
 FINITE = st.one_of(
-    st.sampled_from(["a", "b", "new(x_r)", "true", "a == b"]),
+    st.sampled_from(["a", "b", "new(x_r)", "true", "a == b", "n < m", "d < n", "m <= d"]),
     st.builds(
         lambda op, v: f"mode {op} {v}", st.sampled_from(["==", "!="]), st.sampled_from(MODES)
     ),
     st.builds(lambda op, k: f"n {op} {k}", _cmp_op(), INTS),
+    st.builds(lambda op, k: f"d {op} {k}", _cmp_op(), st.sampled_from(["0.25", "-1.5", "2", "0"])),
 )
 CONDITIONS = st.recursive(
     FINITE,
@@ -260,71 +267,67 @@ CONDITIONS = st.recursive(
     ),
     max_leaves=5,
 )
-# Every region the thresholds (-3 … 6) cut the integers into has a representative in -5 … 8.
+D_VALUES = (-2.0, -1.5, -1.0, -0.5, 0.0, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
 BRUTE = [
-    World(a, b, mode, n, 0, 0.0, 0, "RED", 0, False, fresh, False)
-    for a, b, fresh, mode, n in itertools.product(
-        (False, True), (False, True), (False, True), MODES, range(-5, 9)
+    World(a, b, mode, n, m, d, 0, "RED", 0, False, fresh, False)
+    for a, b, fresh, mode, n, m, d in itertools.product(
+        (False, True), (False, True), (False, True), MODES, range(-4, 8), (-1, 0, 1, 3), D_VALUES
     )
 ]
-CTXS = {
-    fixed: [w.ctx() for w in BRUTE if fixed is None or w.mode == fixed] for fixed in (None, *MODES)
-}
 
 
-@settings(max_examples=150, deadline=None)
+def _world_of(situation: Situation, fixed_mode: str | None) -> World:
+    """The world a counterexample describes (names it does not mention at their defaults)."""
+    v = {name: value for name, value in situation.values}
+    d = v.get("d", 0)
+    return World(
+        v.get("a", False),
+        v.get("b", False),
+        v.get("mode", fixed_mode or "FREE"),
+        v.get("n", 0),
+        v.get("m", 0),
+        float(d),
+        0,
+        "RED",
+        0,
+        False,
+        v.get("new(x_r)", False),
+        False,
+    )
+
+
+@settings(max_examples=80, deadline=None)
 @given(st.lists(CONDITIONS, min_size=1, max_size=4), st.sampled_from([None, *MODES]))
-def test_selection_check_agrees_with_brute_force(texts: list[str], fixed_mode: str | None) -> None:
+def test_selection_proofs_agree_with_brute_force(texts: list[str], fixed_mode: str | None) -> None:
     compiled = [_compile(t) for t in texts]
     nodes = [n for n, _ in compiled]
-    fixed = {} if fixed_mode is None else {"mode": fixed_mode}
-    verdict = analysis.check_selection(nodes, fixed)
-    assert not verdict.too_many and not verdict.uncertain
-    counts = [sum(p(ctx) for _, p in compiled) for ctx in CTXS[fixed_mode]]
-    assert (verdict.overlap is None) == all(c <= 1 for c in counts), texts
-    assert (verdict.gap is None) == all(c >= 1 for c in counts), texts
-    # The counterexamples it prints are real situations.
+    constants = {} if fixed_mode is None else {"mode": (fixed_mode, SCOPE.memory["mode"])}
+    verdict = check_selection(Prover(Budget(30.0), constants), nodes)
+    worlds = [w for w in BRUTE if fixed_mode is None or w.mode == fixed_mode]
+    counts = [sum(p(w.ctx()) for _, p in compiled) for w in worlds]
+    # No false "proven": a sampled situation that breaks the rule means no proof.
+    if any(c > 1 for c in counts):
+        assert verdict.overlap is not None, texts
+    if any(c == 0 for c in counts):
+        assert verdict.gap is not None, texts
+    # Every counterexample is a real situation, in which Python's own evaluation fails too.
+    assert not isinstance(verdict.overlap, Unknown) and not isinstance(verdict.gap, Unknown)
     if verdict.overlap is not None:
-        env, holding = verdict.overlap
-        assert [i for i, n in enumerate(nodes) if analysis.evaluate(n, env)] == holding
+        situation, holding = verdict.overlap
+        ctx = _world_of(situation, fixed_mode).ctx()
+        assert [i for i, (_, p) in enumerate(compiled) if p(ctx)] == holding, (texts, situation)
         assert len(holding) > 1
     if verdict.gap is not None:
-        assert not any(analysis.evaluate(n, verdict.gap) for n in nodes)
+        ctx = _world_of(verdict.gap, fixed_mode).ctx()
+        assert not any(p(ctx) for _, p in compiled), (texts, verdict.gap)
 
 
-PAIRS = st.builds(
-    lambda x, op, y: f"{x} {op} {y}",
-    st.sampled_from(["n", "m"]),
-    _cmp_op(),
-    st.sampled_from(["m", "n", "0", "2"]),
-)
-
-
-@settings(max_examples=150, deadline=None)
-@given(
-    st.lists(
-        st.one_of(
-            PAIRS,
-            st.builds(lambda x, y: f"{x} and {y}", PAIRS, PAIRS),
-            st.builds(lambda x, b: f"({x}) or {b}", PAIRS, st.sampled_from(["a", "not a"])),
-        ),
-        min_size=1,
-        max_size=3,
-    )
-)
-def test_a_proof_over_numeric_pairs_is_sound(texts: list[str]) -> None:
-    compiled = [_compile(t) for t in texts]
-    verdict = analysis.check_selection([n for n, _ in compiled])
-    worlds = [
-        World(a, False, "FREE", n, m, 0.0, 0, "RED", 0, False, False, False)
-        for a in (False, True)
-        for n in range(-2, 5)
-        for m in range(-2, 5)
-    ]
-    counts = [sum(p(w.ctx()) for _, p in compiled) for w in worlds]
-    if verdict.proven:
-        assert all(c == 1 for c in counts), texts
-    if verdict.overlap_certain:  # a certain failure happens in a real situation
-        assert any(c > 1 for c in counts), texts
-    if verdict.gap_certain:
-        assert any(c == 0 for c in counts), texts
+@settings(max_examples=80, deadline=None)
+@given(CONDITIONS, st.sampled_from([None, *MODES]))
+def test_satisfiable_agrees_with_brute_force(text: str, fixed_mode: str | None) -> None:
+    node, predicate = _compile(text)
+    constants = {} if fixed_mode is None else {"mode": (fixed_mode, SCOPE.memory["mode"])}
+    found = satisfiable(Prover(Budget(30.0), constants), node)
+    worlds = [w for w in BRUTE if fixed_mode is None or w.mode == fixed_mode]
+    if any(predicate(w.ctx()) for w in worlds):
+        assert found is True, text

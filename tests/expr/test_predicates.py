@@ -6,9 +6,20 @@ from types import SimpleNamespace
 
 import pytest
 
-from redcube.expr import analysis
 from redcube.expr.bound import Scope, bind, compile_predicate
 from redcube.expr.parse import And, Cmp, Const, ExprError, Name, New, Not, Or, parse_predicate
+from redcube.expr.proofs import (
+    DEFAULT_TIMEOUT_S,
+    Budget,
+    Prover,
+    Selection,
+    Situation,
+    Unknown,
+    check_selection,
+    satisfiable,
+    time_limit,
+    time_limit_s,
+)
 from redcube.expr.render import to_latex, to_unicode
 from redcube.spec.types import ValueType
 
@@ -204,62 +215,95 @@ def test_rendering(text: str, unicode: str, latex: str) -> None:
     assert to_latex(node, {"x_r": "{}^{c}x_{r}"}) == latex
 
 
-def _verdict(*texts: str, **fixed: object) -> analysis.SelectionVerdict:
-    return analysis.check_selection([_bind(t) for t in texts], fixed)
+def _prover(period_ms: int | None = None, seconds: float = 30.0, **fixed: object) -> Prover:
+    constants = {n: (v, SCOPE.memory[n]) for n, v in fixed.items()}
+    return Prover(Budget(seconds), constants, period_ms)
+
+
+def _verdict(*texts: str, **fixed: object) -> Selection:
+    return check_selection(_prover(**fixed), [_bind(t) for t in texts])
+
+
+def _text(found: object) -> str:
+    assert isinstance(found, Situation), found
+    return found.text()
 
 
 def test_the_seed_c1_conditions_are_proven() -> None:
     v = _verdict("not new(x_r) and STATUS == FREE", "new(x_r) and STATUS == FREE", "STATUS == BUSY")
-    assert v.proven and v.checked == 4
+    assert v.proven
     assert [a.label for a in v.atoms] == ["new(x_r)", "STATUS"]
 
 
 def test_thresholds_are_decided_exactly() -> None:
     assert _verdict("w < 0.5", "w >= 0.5").proven
     gap = _verdict("w < 0.5", "w > 0.5")
-    assert not gap.uncertain and gap.gap is not None
-    assert analysis.describe(gap.gap, gap.atoms) == "w = 0.5"
+    assert gap.overlap is None and _text(gap.gap) == "w = 0.5"
     assert _verdict("n_d <= 2", "n_d >= 3").proven  # no integer between 2 and 3
     assert _verdict("n_d < 2.5", "n_d > 2.5").proven
-    assert _verdict("w <= 2", "w >= 3").gap is not None  # 2.5 is a float
+    assert _text(_verdict("w <= 2", "w >= 3").gap) == "w = 2.5"  # a float can be 2.5
+    assert _text(_verdict("w < 0.1", "w > 0.1").gap) == "w = 0.1"  # read as 1/10 exactly
 
 
-def test_a_pair_of_numeric_names_is_ordered() -> None:
+def test_a_pair_of_numeric_names_is_decided_by_value() -> None:
     assert _verdict("steps < x_c.n_d", "steps >= x_c.n_d").proven
     assert _verdict("steps < x_c.n_d", "x_c.n_d <= steps").proven
     gap = _verdict("steps < x_c.n_d", "steps > x_c.n_d")
-    assert gap.uncertain and analysis.describe(gap.gap, gap.atoms) == "steps = x_c.n_d"
-    assert [a.label for a in gap.atoms] == ["steps vs x_c.n_d"]
+    assert _text(gap.gap) == "steps = 0, x_c.n_d = 0"
+    # What the enumeration could only call "not provable": these three partition the plane.
+    assert _verdict(
+        "w < x_r.w and x_r.w < 0", "w >= 0", "w < 0 and not (w < x_r.w and x_r.w < 0)"
+    ).proven
+    # Orders chain: n < m and m < k exclude k <= n, which the enumeration could not see.
+    chain = _verdict("n_d < x_c.n_d and x_c.n_d < steps", "steps <= n_d")
+    assert chain.overlap is None and chain.gap is not None
 
 
-def test_fixed_memory_narrows_the_proof() -> None:
+def test_an_int_and_a_float_compare_as_numbers() -> None:
+    assert _verdict("n_d < w", "n_d >= w").proven
+    gap = _verdict("n_d < w", "n_d > w")
+    assert _text(gap.gap) == "n_d = 0, w = 0"
+
+
+def test_steps_and_time_take_only_the_values_a_run_gives() -> None:
+    assert satisfiable(_prover(), _bind("steps < 0")) is False
+    assert satisfiable(_prover(period_ms=10), _bind("t > 0 and t < 0.01")) is False
+    assert satisfiable(_prover(period_ms=10), _bind("t > 0 and t <= 0.01")) is True
+    assert satisfiable(_prover(period_ms=30), _bind("t == 0.1")) is False
+
+
+def test_memory_that_nothing_writes_is_a_constant_of_any_type() -> None:
     v = _verdict("STATUS == FREE", "STATUS == FREE and ok", STATUS="FREE")
-    assert v.overlap is not None
-    assert analysis.describe(v.overlap[0], v.atoms) == "STATUS = FREE, ok = true"
-    assert analysis.satisfiable(_bind("STATUS == BUSY"), {"STATUS": "FREE"}) is False
-    assert analysis.satisfiable(_bind("w < 1 and w > 2")) is False
-    assert analysis.satisfiable(_bind("ok and not ok")) is False
+    assert isinstance(v.overlap, tuple) and _text(v.overlap[0]) == "ok = true"
+    assert satisfiable(_prover(STATUS="FREE"), _bind("STATUS == BUSY")) is False
+    assert satisfiable(_prover(w=21.0), _bind("x_r.w > w and x_r.w <= 21")) is False
+    overlap = _verdict("x_r.w > w", "x_r.w <= 35.0", w=21.0).overlap
+    assert isinstance(overlap, tuple) and _text(overlap[0]) == "x_r.w = 22"
+    assert satisfiable(_prover(), _bind("w < 1 and w > 2")) is False
+    assert satisfiable(_prover(), _bind("ok and not ok")) is False
 
 
-def test_too_many_atoms_are_not_enumerated() -> None:
-    scope = Scope(memory={f"b{i}": ValueType("bool") for i in range(20)}, inputs={})
-    node = bind(parse_predicate(" or ".join(f"b{i}" for i in range(20))), scope)
-    assert analysis.check_selection([node]).too_many
-    assert analysis.satisfiable(node) is None
+def test_many_atoms_are_no_burden() -> None:
+    scope = Scope(memory={f"b{i}": ValueType("bool") for i in range(40)}, inputs={})
+    node = bind(parse_predicate(" or ".join(f"b{i}" for i in range(40))), scope)
+    v = check_selection(Prover(Budget(30.0)), [node])
+    assert v.overlap is None
+    assert _text(v.gap) == ", ".join(f"b{i} = false" for i in range(40))
 
 
-def test_a_failure_that_does_not_depend_on_a_numeric_pair_is_certain() -> None:
-    v = _verdict("STATUS == FREE", "STATUS == BUSY or w > 0.8", "STATUS == BUSY and w <= x_r.w")
-    assert v.overlap_certain and v.overlap is not None
-    env, holding = v.overlap
-    assert holding == [0, 1]
-    assert analysis.describe(env, v.atoms) == "STATUS = FREE, w = 1.8"
-    assert v.gap is None and not v.uncertain
+def test_a_question_too_hard_for_the_time_limit_is_unknown() -> None:
+    names = [f"h{i}" for i in range(11)]
+    scope = Scope(memory={n: ValueType("int") for n in names}, inputs={})
+    pigeons = " and ".join(
+        [f"0 <= {n} <= 9" for n in names]
+        + [f"{a} != {b}" for i, a in enumerate(names) for b in names[i + 1 :]]
+    )
+    found = satisfiable(Prover(Budget(0.3)), bind(parse_predicate(pigeons), scope))
+    assert isinstance(found, Unknown) and "time limit (0.3 s)" in found.reason
 
 
-def test_a_failure_that_depends_on_a_numeric_pair_is_not_certain() -> None:
-    v = _verdict("ok and steps < n_d", "not ok")
-    assert v.gap is not None and not v.gap_certain
-    assert analysis.describe(v.gap, v.atoms) == "n_d < steps, ok = true"
-    sure = _verdict("ok and steps < n_d", "ok and steps >= n_d")
-    assert sure.gap_certain and analysis.describe(sure.gap, sure.atoms) == "ok = false"
+def test_the_time_limit_is_set_for_a_block_of_code() -> None:
+    assert time_limit_s() == DEFAULT_TIMEOUT_S
+    with time_limit(7.5):
+        assert time_limit_s() == 7.5
+    assert time_limit_s() == DEFAULT_TIMEOUT_S

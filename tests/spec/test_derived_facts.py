@@ -23,11 +23,11 @@ SEED_FIGURES = [
 ]
 PROOFS = [
     "c1: initial conditions of Idle, Pick, Place are mutually exclusive and exhaustive "
-    "(proven over 4 assignments of new(x_r), STATUS)",
+    "(proven for all values of new(x_r), STATUS)",
     "e1_1: initial conditions of Idle, Move are mutually exclusive and exhaustive "
-    "(proven over 2 assignments of new(x_c))",
+    "(proven for all values of new(x_c))",
     "r1_1: initial conditions of Measure are mutually exclusive and exhaustive "
-    "(proven over 1 assignment of no atoms)",
+    "(proven: they read nothing)",
     "r1_1: Measure is its only behaviour and runs forever",
 ]
 

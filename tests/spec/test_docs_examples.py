@@ -21,7 +21,7 @@ from spec_corpus import HERE
 from typer.testing import CliRunner
 
 from redcube.cli.main import app
-from redcube.expr import analysis
+from redcube.expr import proofs
 from redcube.expr.bound import Scope, bind
 from redcube.expr.parse import MAX_LENGTH, parse_predicate
 from redcube.expr.render import to_latex, to_unicode
@@ -179,9 +179,11 @@ def test_the_documented_limits_are_the_code_s() -> None:
     assert f"| {_spaced(source.MAX_NODES)} |" in text
     assert f"| nesting depth | {source.MAX_DEPTH} |" in text
     assert f"{_spaced(MAX_LENGTH)} characters" in text
-    assert f"{_spaced(analysis.MAX_ASSIGNMENTS)} assignments" in text
+    assert f"| proof time | {proofs.DEFAULT_TIMEOUT_S:g} s per subsystem" in text
     predicates = PREDICATES.read_text(encoding="utf-8")
-    assert f"More than {_spaced(analysis.MAX_ASSIGNMENTS)} combinations" in predicates
+    flat = " ".join(predicates.split())
+    assert f"the solver has {proofs.DEFAULT_TIMEOUT_S:g} seconds for all the questions" in flat
+    assert f"each remaining question still gets {proofs.GRACE_MS / 1000:g} s" in flat
     assert f"at most {_spaced(MAX_LENGTH)} characters" in predicates
 
 
@@ -215,7 +217,7 @@ def test_the_table_of_forms(condition: str, unicode: str, latex: str) -> None:
 
 
 def test_the_documented_representatives() -> None:
-    assert analysis._representatives([0.5, 2.0], False) == (-0.5, 0.5, 1.0, 1.25, 1.5, 2.0, 3.0)
-    assert analysis._representatives([0.5, 2.0], True) == (0.0, 1.0, 2.0, 3.0)
-    text = PREDICATES.read_text(encoding="utf-8")
-    assert "−0.5, 0.5, 1, 1.25, 1.5, 2 and\n  3" in text and "0, 1, 2 and 3" in text
+    assert proofs.representatives([0.5, 2.0], False) == (-0.5, 0.5, 1.0, 1.25, 1.5, 2.0, 3.0)
+    assert proofs.representatives([0.5, 2.0], True) == (0.0, 1.0, 2.0, 3.0)
+    text = " ".join(PREDICATES.read_text(encoding="utf-8").split())
+    assert "−0.5, 0.5, 1, 1.25, 1.5, 2 and 3" in text and "0, 1, 2 and 3" in text

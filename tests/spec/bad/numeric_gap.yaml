@@ -13,5 +13,5 @@ agents:
           x: {type: float, unit: m, init: 0.0}
           y: {type: float, unit: m, init: 0.0}
         behaviours:
-          Below: {initial: x < 0.5, terminal: true}
+          Below: {initial: x < 0.5, terminal: true, transitions: [{target: memory, set: {x: {value: 1.0}}}]}
           Above: {initial: x > 0.5, terminal: true}

@@ -1,4 +1,4 @@
-# expect: 7:7: warning: not provable: initial conditions in c are not exhaustive: none of Behind, Ahead holds when x = y | hint: since it does not decide comparisons between two numeric names by value
+# expect: 7:7: error: initial conditions in c are not exhaustive: none of Behind, Ahead holds when x = 0, y = 0
 redcube: 1
 name: fsm
 agents:
@@ -13,5 +13,5 @@ agents:
           x: {type: float, unit: m, init: 0.0}
           y: {type: float, unit: m, init: 0.0}
         behaviours:
-          Behind: {initial: x < y, terminal: true}
+          Behind: {initial: x < y, terminal: true, transitions: [{target: memory, set: {x: {value: 1.0}, y: {value: 2.0}}}]}
           Ahead: {initial: x > y, terminal: true}

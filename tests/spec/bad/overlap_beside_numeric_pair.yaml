@@ -1,5 +1,4 @@
-# expect: 8:7: warning: not provable: initial conditions in c are not exhaustive: none of Off, On, Blink holds when level > limit, level = -0.2, mode = BLINK
-# expect: 21:22: error: initial conditions of Off and On in c are not mutually exclusive: both hold when level = 1.8, mode = DARK
+# expect: 20:22: error: initial conditions of Off and On in c are not mutually exclusive: both hold when level = 1.8, mode = DARK
 redcube: 1
 name: lamp
 agents:
