@@ -54,7 +54,8 @@ def _within(name: str, values: tuple[float, ...] | list[float], lo: float, hi: f
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # Numbers are numbers and finite: no text or booleans for numbers, no .inf or .nan.
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class SpeedProfile(_Strict):
@@ -72,7 +73,8 @@ class SpeedProfile(_Strict):
     value: float | None = None
     min: float = 0.05
     max: float = 0.10
-    period_s: float | None = Field(default=None, gt=0.0, le=3600.0)
+    period_s: float | None = Field(default=None, ge=0.1, le=3600.0)
+    """At least 0.1 s: a profile changing every microsecond would make a run crawl."""
     step_mps: float = Field(default=0.01, ge=0.0, le=0.1)
     accel_mps2: float = Field(default=0.2, gt=0.0, le=5.0)
 
@@ -111,7 +113,7 @@ class CubeColor(_Strict):
     name: str = Field(min_length=1)
     rgb: tuple[float, float, float]
     target: bool = False
-    weight: float = Field(default=1.0, gt=0.0)
+    weight: float = Field(default=1.0, gt=0.0, le=1e6)
 
     @model_validator(mode="after")
     def _check(self) -> CubeColor:

@@ -9,6 +9,7 @@ quickly and in bounded memory.
 from __future__ import annotations
 
 import difflib
+import json
 import re
 import types
 import typing
@@ -462,12 +463,24 @@ M = TypeVar("M", bound=BaseModel)
 
 
 def validate_model(model: type[M], doc: LocatedDoc, data: Any = None, base: Path_ = ()) -> M:
-    """Validate `data` (default: the whole doc) against a pydantic model; located SpecError."""
+    """Validate `data` (default: the whole doc) against a pydantic model; located SpecError.
+
+    Strictly, as JSON: a number must be written as a number and a boolean as one (no `"10"`
+    or `true` where a number is wanted), while a list still fills a tuple.
+    """
     payload = doc.data if data is None else data
     try:
-        return model.model_validate(payload)
+        text = json.dumps(payload, allow_nan=True)
+    except (TypeError, ValueError) as exc:  # plain YAML data always dumps; be safe anyway
+        raise SpecError(
+            [Diagnostic(Location(doc.file, 1, 1), f"cannot read the data: {exc}")]
+        ) from None
+    try:
+        return model.model_validate_json(text, strict=True)
     except ValidationError as exc:
-        raise SpecError(pydantic_diagnostics(exc, doc, model, base)) from None
+        found = pydantic_diagnostics(exc, doc, model, base)
+        found.sort(key=lambda d: (d.location.line, d.location.col))  # in reading order
+        raise SpecError(found) from None
 
 
 def pydantic_diagnostics(

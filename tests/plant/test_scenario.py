@@ -85,6 +85,12 @@ def test_every_bad_range_is_reported_at_its_value(tmp_path: Path) -> None:
         ("cubes:\n  colors:\n    - {name: red, rgb: [1, 0, 0], weight: 0}\n", "weight: must be more than 0.0, not 0"),
         ("duration_s: -1\n", "duration_s: must be more than 0.0, not -1"),
         ("belt:\n  speed_mps: {profile: zigzag}\n", "profile: Input should be"),
+        # A scenario that checks must not break or stall the run.
+        ("cubes:\n  colors:\n    - {name: red, rgb: [1, 0, 0], weight: .inf}\n", "finite"),
+        ("cubes:\n  colors:\n    - {name: red, rgb: [1, 0, 0], weight: 1e300}\n", "at most"),
+        ("belt:\n  speed_mps: {profile: sine, period_s: 1e-9}\n", "period_s: must be at least"),
+        ("duration_s: '30'\n", "expected a number, got the text '30'"),
+        ("seed: true\n", "expected a whole number, got the boolean true"),
     ],
 )
 def test_bad_values_are_reported_with_a_location(tmp_path: Path, text: str, message: str) -> None:
