@@ -13,6 +13,8 @@ PyBullet is imported only when a cell is started: validating a spec costs no phy
 from __future__ import annotations
 
 import copy
+import json
+import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -198,12 +200,34 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
         except ValueError as exc:
             problems.append(Problem(("devices", "R1", "params", "pose"), f"camera pose: {exc}"))
             return None, problems
-    try:
-        return CellConfig.model_validate(data), problems
+    bad = _non_finite(data)
+    if bad is not None:
+        problems.append(Problem(_spec_path(request, bad), "a number here is not finite"))
+        return None, problems
+    try:  # strictly, as JSON: a number is a number, not text or a boolean
+        return CellConfig.model_validate_json(json.dumps(data), strict=True), problems
     except ValidationError as exc:
         for e in exc.errors():
             problems.append(Problem(_spec_path(request, tuple(e["loc"])), _message(e)))
         return None, problems
+
+
+def _non_finite(data: Any, at: tuple[Any, ...] = ()) -> tuple[Any, ...] | None:
+    """Where the first NaN or infinity in the data is, or None."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return at
+    items = (
+        data.items()
+        if isinstance(data, dict)
+        else enumerate(data)
+        if isinstance(data, list)
+        else ()
+    )
+    for key, value in items:
+        found = _non_finite(value, (*at, key))
+        if found is not None:
+            return found
+    return None
 
 
 def _spec_path(request: PlantRequest, loc: tuple[Any, ...]) -> tuple[str | int, ...]:
@@ -221,7 +245,10 @@ def _spec_path(request: PlantRequest, loc: tuple[Any, ...]) -> tuple[str | int, 
 
 def _message(error: Mapping[str, Any]) -> str:
     where = ".".join(str(x) for x in error["loc"])
-    text = str(error["msg"]).removeprefix("Value error, ")
+    from redcube.spec.source import type_message
+
+    text = type_message(str(error.get("type")), error.get("input")) or str(error["msg"])
+    text = text.removeprefix("Value error, ")
     if error.get("type") == "extra_forbidden":
         return f"the conveyor cell has no parameter '{where}'"
     return f"cell parameter {where}: {text}"

@@ -509,7 +509,7 @@ def pydantic_diagnostics(
         else:
             message = (
                 _name_message(kind, err.get("ctx") or {}, err.get("input"))
-                or _strict_message(kind, err.get("input"))
+                or type_message(kind, err.get("input"))
                 or _bound_message(kind, err.get("ctx") or {}, err.get("input"))
                 or err["msg"]
             )
@@ -534,7 +534,7 @@ _EXPECTED = {
 }
 
 
-def _strict_message(kind: str, value: Any) -> str | None:
+def type_message(kind: str, value: Any) -> str | None:
     """A type mismatch in the user's words: what was expected, and what was written."""
     expected = _EXPECTED.get(kind)
     if expected is None:
