@@ -22,7 +22,7 @@ class TraceWriter:
         self._write({"type": "header", **header})
 
     def _write(self, record: dict[str, Any]) -> None:
-        self._fh.write(json.dumps(record, separators=(",", ":")) + "\n")
+        self._fh.write(json.dumps(record, separators=(",", ":"), default=repr) + "\n")
 
     def step(self, t_ms: int, sub: str, result: Any, elapsed_ns: int) -> None:
         record: dict[str, Any] = {

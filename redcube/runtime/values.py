@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import math
 from typing import Any
 
 import numpy as np
@@ -18,18 +19,21 @@ def to_json(value: Any) -> Any:
     if isinstance(value, np.ndarray):
         if value.dtype == np.uint8 and value.ndim == 3:
             return {"image": list(value.shape), "sha1": hashlib.sha1(value.tobytes()).hexdigest()}
-        return [round(float(v), 9) for v in value.ravel()]
+        return [round(x, 9) if math.isfinite(x) else str(x) for x in map(float, value.ravel())]
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, (int, np.integer)):
         return int(value)
     if isinstance(value, (float, np.floating)):
-        return round(float(value), 9)
+        number = float(value)
+        return round(number, 9) if math.isfinite(number) else str(number)  # JSON has no NaN
     if isinstance(value, dict):
-        return {k: to_json(v) for k, v in value.items()}
+        return {str(k): to_json(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [to_json(v) for v in value]
-    return value
+    if value is None or isinstance(value, str):
+        return value
+    return repr(value)  # whatever else a block put through an `any` port: shown, not lost
 
 
 def copy_value(value: Any) -> Any:
