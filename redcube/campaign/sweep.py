@@ -175,6 +175,13 @@ class _Sink:
             self.on_change(self.progress)
 
 
+def clear_leftovers(store: Store) -> None:
+    """Remove the temporary files of reports whose writing was cut short (never a report)."""
+    if store.jobs.is_dir():
+        for path in store.jobs.rglob(".*.tmp"):
+            path.unlink(missing_ok=True)
+
+
 def plan_todo(plan: Plan, store: Store, *, retry_failed: bool) -> tuple[list[Job], int, int]:
     """The jobs to run, how many are skipped as done, how many reports are stale."""
     todo, skipped, stale = [], 0, 0
@@ -201,23 +208,26 @@ def run_sweep(
     """Run the plan's unfinished jobs into `store`; KeyboardInterrupt is caught and reported
     as `interrupted` once the workers are stopped (every finished report kept)."""
     start = time.monotonic()
+    interrupted = False
+    progress = Progress(total=len(plan.jobs), skipped=0, todo=0)
+    stale = 0
     with locked(store):
-        write_json(store.root / CAMPAIGN, campaign_record(plan, backend.name, command))
-        describe_variants(plan, store)
-        todo, skipped, stale = plan_todo(plan, store, retry_failed=retry_failed)
-        progress = Progress(total=len(plan.jobs), skipped=skipped, todo=len(todo))
-        if on_start is not None:
-            on_start(progress, stale)
-        interrupted = False
-        if todo:
-            try:
+        try:
+            clear_leftovers(store)
+            write_json(store.root / CAMPAIGN, campaign_record(plan, backend.name, command))
+            describe_variants(plan, store)
+            todo, skipped, stale = plan_todo(plan, store, retry_failed=retry_failed)
+            progress = Progress(total=len(plan.jobs), skipped=skipped, todo=len(todo))
+            if on_start is not None:
+                on_start(progress, stale)
+            if todo:
                 backend.run(todo, _Sink(store, progress, on_change))
-            except KeyboardInterrupt:
-                interrupted = True
+        except KeyboardInterrupt:
+            interrupted = True
     failed = sum(job_status(store, j) == "failed" for j in plan.jobs)
     return SweepResult(
         total=len(plan.jobs),
-        skipped=skipped,
+        skipped=progress.skipped,
         ran=progress.done,
         failed=failed,
         interrupted=interrupted,

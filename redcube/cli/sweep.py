@@ -21,7 +21,16 @@ from redcube.campaign.store import Store, prepare, read_json
 from redcube.campaign.summary import summarise, write_summary
 from redcube.campaign.sweep import Progress as CampaignProgress
 from redcube.campaign.sweep import SweepResult, plan_todo, run_sweep
-from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, fail, is_terminal, out, print_diagnostics
+from redcube.cli.common import (
+    EXIT_INVALID,
+    EXIT_OK,
+    err,
+    fail,
+    guarded,
+    is_terminal,
+    out,
+    print_diagnostics,
+)
 from redcube.errors import SpecError
 
 EXIT_FAILED_JOBS = 3
@@ -56,7 +65,6 @@ class BackendName(StrEnum):
     ray = "ray"
 
 
-@app.command("run")
 def run(
     spec: Annotated[Path, typer.Argument(help="The spec to run.")],
     out_dir: Annotated[
@@ -343,7 +351,6 @@ def _headline(markdown: str) -> str:
     return "\n".join(["## " + s.strip() + "\n" for s in keep]).strip()
 
 
-@app.command("summary")
 def summary_cmd(
     folder: Annotated[
         Path, typer.Argument(help="A campaign's folder (--out of a sweep).", metavar="DIR")
@@ -376,3 +383,7 @@ def summary_cmd(
             raise fail(f"no plots: {exc}") from None
         err.print(f"{len(figures)} plot files in {target}", markup=False)
     raise typer.Exit(EXIT_OK)
+
+
+app.command("run")(guarded(run))
+app.command("summary")(guarded(summary_cmd))
