@@ -55,17 +55,18 @@ def _refuse(where: str, message: str, hint: str | None = None) -> SpecError:
 
 
 def writable(path: Path | None, what: str) -> None:
-    """Refuse, before anything runs, an output path whose folder does not exist."""
+    """Make sure, before anything runs, that an output can be written: its folder is made
+    when missing (as `redcube docs` and `diagram` do); a path that is a folder, or whose
+    folder cannot be made, is refused."""
     if path is None:
         return
     try:
-        parent = path.resolve().parent
         is_dir = path.is_dir()
-        parent_ok = parent.is_dir()
+        if not is_dir:
+            path.resolve().parent.mkdir(parents=True, exist_ok=True)
     except (OSError, ValueError) as exc:
-        raise _refuse(str(path), f"cannot write the {what}: {exc}") from None
-    if not parent_ok:
-        raise _refuse(str(path), f"cannot write the {what}: folder {parent} does not exist")
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise _refuse(str(path)[:300], f"cannot write the {what}: {reason}") from None
     if is_dir:
         raise _refuse(str(path), f"cannot write the {what}: it is a folder")
 

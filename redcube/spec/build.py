@@ -128,7 +128,18 @@ class Builder:
             plant=self.plant(),
             assumptions=self.assumptions(),
             base_step_ms=base,
+            properties=self.properties(),
         )
+
+    def properties(self) -> tuple[ir.PropertySpec, ...]:
+        out = []
+        for name, p in self.model.properties.items():
+            kind = "never" if p.never is not None else "always"
+            value = p.never if p.never is not None else p.always
+            text = ("true" if value else "false") if isinstance(value, bool) else str(value)
+            where = self.doc.locate(("properties", name, kind))
+            out.append(ir.PropertySpec(name, kind, text, p.meaning, where))
+        return tuple(out)
 
     def check_agent_kinds(self, agent_name: str) -> None:
         subs = self.model.agents[agent_name].subsystems
@@ -258,7 +269,12 @@ class Builder:
         if memory:
             init = self.initial_value(vtype, fm.init, path + ("init",))
         elif fm.init is not None:
-            init = self.initial_value(vtype, fm.init, path + ("init",))
+            self.error(
+                path + ("init",),
+                "only memory fields have an initial value",
+                hint="a buffer or a device channel starts empty; remove 'init'",
+                key=True,
+            )
         derived = None
         if isinstance(fm.init, dict) and isinstance(fm.init.get("period_ratio"), list):
             derived = " / ".join(f"{n} step" for n in fm.init["period_ratio"])

@@ -61,9 +61,19 @@ def test_invalid_spec_runs_nothing(runner: CliRunner, tmp_path):
     assert result.exit_code == 1 and "nothing was run" in result.output
 
 
-def test_report_into_a_missing_folder_is_refused_before_running(runner: CliRunner, tmp_path):
-    result = runner.invoke(app, ["run", COUNTER, "--report", str(tmp_path / "no" / "r.json")])
-    assert result.exit_code == 1 and "does not exist" in result.output
+def test_outputs_into_a_missing_folder_make_it_as_docs_does(runner: CliRunner, tmp_path):
+    report, trace = tmp_path / "no" / "r.json", tmp_path / "deep" / "er" / "t.jsonl"
+    result = runner.invoke(app, ["run", COUNTER, "--report", str(report), "--trace", str(trace)])
+    assert result.exit_code == 0 and report.is_file() and trace.is_file()
+    docs = runner.invoke(app, ["docs", COUNTER, "-o", str(tmp_path / "d" / "c.md")])
+    assert docs.exit_code == 0 and (tmp_path / "d" / "c.md").is_file()
+
+
+def test_an_output_that_cannot_be_made_is_refused_before_running(runner: CliRunner, tmp_path):
+    (tmp_path / "file").write_text("")
+    result = runner.invoke(app, ["run", COUNTER, "--report", str(tmp_path / "file" / "r.json")])
+    assert result.exit_code == 1 and "cannot write the report" in result.output
+    assert "nothing was run" in result.output
 
 
 def test_bad_scenario_file_is_a_located_error(runner: CliRunner, tmp_path):
