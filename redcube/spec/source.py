@@ -179,14 +179,17 @@ class _Builder:
         if node.tag not in _STANDARD_SCALARS:
             self._bad_tag(node)
             return None
-        if node.tag == _STR and node.style is None and _FLOAT_12.match(node.value):
-            return float(node.value)  # `1e5`: a float in YAML 1.2, a string to PyYAML's 1.1
-        if node.tag in (_INT, _FLOAT) and node.style is None:
+        exponent = node.tag == _STR and node.style is None and _FLOAT_12.match(node.value)
+        if exponent or node.tag in (_INT, _FLOAT):
+            # Plain numbers, `1e5` (a float in YAML 1.2, a string to PyYAML's 1.1) and numbers
+            # tagged explicitly (`!!int "…"`) alike: each must be what it looks like.
             problem = number_problem(node.value, node.tag == _INT)
             if problem is not None:
                 message, hint = problem
                 self.errors.append(Diagnostic(_loc(self.file, node.start_mark), message, hint=hint))
                 return None
+            if exponent:
+                return float(node.value)
         try:
             return self.constructor.construct_object(node, deep=True)
         except (yaml.YAMLError, ValueError, TypeError) as exc:
