@@ -29,6 +29,7 @@ class BlockDecl:
     params: Mapping[str, Any]  # name -> default (inspect.Parameter.empty when required)
     latex: str | None
     doc: str
+    ensures: str | None = None  # a condition over the ports that every result satisfies
 
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -40,12 +41,16 @@ def transition_block(
     writes: Mapping[str, str],
     params: tuple[str, ...] = (),
     latex: str | None = None,
+    ensures: str | None = None,
 ) -> Callable[[F], F]:
     """Declare a function as a transition block.
 
     `reads` and `writes` map port names to short type strings ('pose', 'float', 'vector[6]',
     'enum', 'bool', 'int', 'image', 'any'). The function takes the reads and the params as
-    keyword arguments and returns a dict with exactly the `writes` keys.
+    keyword arguments and returns a dict with exactly the `writes` keys. `ensures`, a
+    condition over the ports (e.g. "0 <= w_e and w_e <= w_max"), is the block's contract:
+    `redcube check` assumes its results satisfy it (otherwise they are any values of their
+    types), and the tests of the block should show that they do.
     """
 
     def wrap(fn: F) -> F:
@@ -65,6 +70,7 @@ def transition_block(
             params=defaults,
             latex=latex,
             doc=inspect.cleandoc(fn.__doc__ or "").split("\n\n")[0].replace("\n", " "),
+            ensures=ensures,
         )
         setattr(fn, ATTRIBUTE, decl)
         return fn

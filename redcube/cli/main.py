@@ -5,6 +5,7 @@ from __future__ import annotations
 import typer
 
 from redcube import __version__
+from redcube.cli import check as check_cmd
 from redcube.cli import diagram as diagram_cmd
 from redcube.cli import docs_cmd as docs_command
 from redcube.cli import run as run_cmd
@@ -38,6 +39,7 @@ def main(
 
 
 app.command("validate")(guarded(validate_cmd.validate))
+app.command("check")(guarded(check_cmd.check))
 app.command("schema")(guarded(validate_cmd.schema))
 app.command("run")(guarded(run_cmd.run))
 app.add_typer(trace_cmd.app, name="trace")

@@ -15,6 +15,7 @@ initial value; in `redcube check`, a field of step k is that step's constant).
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
@@ -23,6 +24,16 @@ import z3
 from redcube.expr.bound import Lit, Var
 from redcube.expr.parse import And, Cmp, New, Node, Not, Or
 from redcube.spec.types import ValueType
+
+
+@dataclass(frozen=True)
+class Arith(Node):
+    """`left + right` or `left - right`: only in a block's contract (`ensures`)."""
+
+    op: str
+    left: Node
+    right: Node
+
 
 Key = tuple[str, str]  # ("new", buffer) | ("var", dotted name)
 Resolver = Callable[[Var], "z3.ExprRef | None"]
@@ -147,17 +158,25 @@ def encode(
             return z3.Or(*[go(p) for p in n.operands])
         if isinstance(n, Cmp):
             return _compare(n.op, go(n.left), go(n.right))
+        if isinstance(n, Arith):
+            a, b = _numbers(go(n.left), go(n.right))
+            return a + b if n.op == "+" else a - b
         raise TypeError(f"not a bound predicate node: {n!r}")
 
     return go(node)  # type: ignore[return-value]
 
 
-def _compare(op: str, a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
+def _numbers(a: z3.ExprRef, b: z3.ExprRef) -> tuple[z3.ExprRef, z3.ExprRef]:
     if z3.is_arith(a) and z3.is_arith(b):
         if z3.is_int(a) and z3.is_real(b):
             a = z3.ToReal(a)
         elif z3.is_real(a) and z3.is_int(b):
             b = z3.ToReal(b)
+    return a, b
+
+
+def _compare(op: str, a: z3.ExprRef, b: z3.ExprRef) -> z3.BoolRef:
+    a, b = _numbers(a, b)
     if op == "==":
         return a == b
     if op == "!=":

@@ -60,7 +60,23 @@ def check_system(
         d, f = check_subsystem(sub, system.file, proof_timeout)
         diagnostics += d
         facts += f
+    diagnostics += property_problems(system)
     return diagnostics, facts
+
+
+def property_problems(system: ir.System) -> list[Diagnostic]:
+    """The spec's properties must parse and name what exists (redcube check decides them)."""
+    from redcube.check.props import parse_property
+    from redcube.expr.parse import ExprError
+
+    out = []
+    for p in system.properties:
+        try:
+            parse_property(p.text, system)
+        except ExprError as exc:
+            where = p.location or Location(system.file)
+            out.append(Diagnostic(where, f"property {p.name}: {exc.message}", hint=exc.hint))
+    return out
 
 
 def _limit_hint(seconds: float) -> str:

@@ -192,6 +192,17 @@ class Plant:
 
 
 @dataclass(frozen=True)
+class PropertySpec:
+    """A property as the spec writes it; `redcube.check.props` binds its condition."""
+
+    name: str
+    kind: str  # "never" | "always"
+    text: str
+    meaning: str | None = None
+    location: Location | None = None
+
+
+@dataclass(frozen=True)
 class System:
     """A checked spec."""
 
@@ -204,6 +215,7 @@ class System:
     assumptions: Mapping[str, Assumption]
     base_step_ms: int
     facts: tuple[str, ...] = field(default=())
+    properties: tuple[PropertySpec, ...] = field(default=())
 
     def subsystems(self) -> list[Subsystem]:
         return [s for a in self.agents.values() for s in a.subsystems.values()]

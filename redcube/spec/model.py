@@ -197,6 +197,20 @@ class AssumptionModel(_Strict):
     )
 
 
+class PropertyModel(_Strict):
+    """A safety property of the whole system, which `redcube check` decides."""
+
+    never: str | bool | None = Field(None, description="a condition no run ever reaches")
+    always: str | bool | None = Field(None, description="a condition every state satisfies")
+    meaning: str | None = Field(None, description="what the property means, in words")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> PropertyModel:
+        if (self.never is None) == (self.always is None):
+            raise ValueError("a property has exactly one of 'never' and 'always'")
+        return self
+
+
 class SpecModel(_Strict):
     """A whole system: agents, the real devices and the plant they act in."""
 
@@ -215,3 +229,6 @@ class SpecModel(_Strict):
     plant: PlantModel | None = None
     devices: dict[Ident, DeviceModel] = Field(default_factory=dict)
     agents: dict[Ident, AgentModel] = Field(min_length=1)
+    properties: dict[Ident, PropertyModel] = Field(
+        default_factory=dict, description="safety properties, decided by redcube check"
+    )

@@ -166,6 +166,7 @@ def _block_decl(node: ast.FunctionDef, kwargs: dict[str, Any], where: Path) -> B
             params={p: defaults.get(p, inspect.Parameter.empty) for p in params},
             latex=latex,
             doc=inspect.cleandoc(ast.get_docstring(node) or "").split("\n\n")[0].replace("\n", " "),
+            ensures=kwargs.get("ensures") if isinstance(kwargs.get("ensures"), str) else None,
         )
     except ValueError as exc:
         raise StaticError(f"block '{name}' in {where.name}: {exc}") from None

@@ -210,3 +210,13 @@ agents:
                 set: {red: red_on, amber: amber_on, green: green_on}
               - target: memory
                 set: {red_p: red_on, amber_p: amber_on, green_p: green_on}
+
+# Safety properties, decided by `redcube check` (docs/properties.md). The pedestrians have
+# no lamp of their own in this spec: they cross during the controller's red phase.
+properties:
+  no_green_while_crossing:
+    never: L1.green and controller.phase == RED
+    meaning: the traffic never sees green while the pedestrians cross
+  lamps_never_conflict:
+    never: L1.green and (L1.red or L1.amber)
+    meaning: the lamp head never shows green together with red or amber

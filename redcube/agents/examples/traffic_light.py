@@ -24,6 +24,7 @@ _LAMPS = {
 @transition_block(
     reads={"pressed": "bool", "was_pressed": "bool"},
     writes={"request": "bool"},
+    ensures="request == (pressed and not was_pressed)",
     latex=r"r = p \land \neg p_p",
 )
 def rising_edge(pressed: bool, was_pressed: bool) -> dict[str, bool]:
@@ -35,6 +36,9 @@ def rising_edge(pressed: bool, was_pressed: bool) -> dict[str, bool]:
     reads={"value": "int"},
     writes={"next": "int"},
     params=("ceiling",),
+    ensures=(
+        "value + 1 <= ceiling and next == value + 1 or value + 1 > ceiling and next == ceiling"
+    ),
     latex=r"n' = \min(n + 1, n_{max})",
 )
 def count_up(value: int, ceiling: int = 10_000) -> dict[str, int]:
@@ -45,6 +49,7 @@ def count_up(value: int, ceiling: int = 10_000) -> dict[str, int]:
 @transition_block(
     reads={"request": "bool"},
     writes={"phase": "enum"},
+    ensures="request and phase == AMBER or not request and phase == GREEN",
     latex=(r"\varphi' = \begin{cases} \mathrm{AMBER} & r \\ \mathrm{GREEN} & "
            r"\text{otherwise}\end{cases}"),
 )
@@ -57,6 +62,21 @@ def start_cycle(request: bool) -> dict[str, str]:
     reads={"phase": "enum", "elapsed": "int"},
     writes={"next_phase": "enum", "next_elapsed": "int"},
     params=("amber_steps", "red_steps", "red_amber_steps"),
+    ensures=(
+        "phase == GREEN and next_phase == AMBER and next_elapsed == 0"
+        " or phase == AMBER and elapsed + 1 >= amber_steps and next_phase == RED"
+        " and next_elapsed == 0"
+        " or phase == AMBER and elapsed + 1 < amber_steps and next_phase == AMBER"
+        " and next_elapsed == elapsed + 1"
+        " or phase == RED and elapsed + 1 >= red_steps and next_phase == RED_AMBER"
+        " and next_elapsed == 0"
+        " or phase == RED and elapsed + 1 < red_steps and next_phase == RED"
+        " and next_elapsed == elapsed + 1"
+        " or phase == RED_AMBER and elapsed + 1 >= red_amber_steps and next_phase == GREEN"
+        " and next_elapsed == 0"
+        " or phase == RED_AMBER and elapsed + 1 < red_amber_steps and next_phase == RED_AMBER"
+        " and next_elapsed == elapsed + 1"
+    ),
     latex=(r"(\varphi', n_e') = \begin{cases} (\mathrm{succ}(\varphi), 0) & n_e + 1 \geq "
            r"N(\varphi) \\ (\varphi, n_e + 1) & \text{otherwise}\end{cases}"),
 )
@@ -79,6 +99,10 @@ def advance_phase(
 @transition_block(
     reads={"phase": "enum"},
     writes={"red": "bool", "amber": "bool", "green": "bool"},
+    ensures=(
+        "red == (phase == RED or phase == RED_AMBER)"
+        " and amber == (phase == AMBER or phase == RED_AMBER) and green == (phase == GREEN)"
+    ),
     latex=r"(l_r, l_a, l_g) = L(\varphi)",
 )
 def lamp_pattern(phase: str) -> dict[str, bool]:
@@ -90,6 +114,12 @@ def lamp_pattern(phase: str) -> dict[str, bool]:
 @transition_block(
     reads={"red": "bool", "amber": "bool", "green": "bool"},
     writes={"red_on": "bool", "amber_on": "bool", "green_on": "bool"},
+    ensures=(
+        "(green and (red or amber) or not (red or amber or green))"
+        " and red_on and not amber_on and not green_on"
+        " or not (green and (red or amber) or not (red or amber or green))"
+        " and red_on == red and amber_on == amber and green_on == green"
+    ),
     latex=(r"(l_r', l_a', l_g') = \begin{cases} (1, 0, 0) & l_g \land (l_r \lor l_a) \lor "
            r"\neg(l_r \lor l_a \lor l_g) \\ (l_r, l_a, l_g) & \text{otherwise}\end{cases}"),
 )
