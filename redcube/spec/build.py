@@ -240,9 +240,28 @@ class Builder:
                 self.error(problem.path, problem.message, problem.hint, key=problem.key)
         return dataclasses.replace(plant, cls=cls, deferred=deferred)
 
+    def finite(self, path: P, value: Any) -> bool:
+        """Whether every number in `value` is finite; else the first that is not is reported.
+
+        An assumption's figure and a block's parameters must be finite numbers (a plant's
+        parameters are the plant's to check)."""
+        if isinstance(value, float) and not math.isfinite(value):
+            self.error(
+                path,
+                f"{path[-1]}: {value} is not a finite number",
+                hint="a spec's numbers are finite: .inf and .nan are refused",
+            )
+            return False
+        if isinstance(value, dict):
+            return all(self.finite(path + (k,), v) for k, v in value.items())
+        if isinstance(value, list):
+            return all(self.finite(path + (i,), v) for i, v in enumerate(value))
+        return True
+
     def assumptions(self) -> dict[str, ir.Assumption]:
         out = {}
         for name, a in self.model.assumptions.items():
+            self.finite(("assumptions", name, "value"), a.value)
             for i, sub in enumerate(a.travel_per_step):
                 if sub not in self.periods:
                     self.error(
@@ -879,6 +898,7 @@ class BehaviourBuilder:
         ok = self.no_undeclared(
             bm, path, "params", given, decl.params, "has no parameter", "its parameters"
         )
+        ok = self.b.finite(path + ("params",), bm.params or {}) and ok
         for name, default in decl.params.items():
             if name not in given:
                 if default is inspect.Parameter.empty:
