@@ -411,15 +411,27 @@ class _Reader:
         return kinds[0] if len(kinds) == 1 else None
 
     def csv_table(self, path: Path_, file: str) -> _CsvTable | None:
-        """The CSV file named at `path` (relative to the scenario), read once."""
+        """The CSV file named at `path`, read once: relative to the scenario, in its folder or
+        below it (a scenario cannot make redcube read, or quote, any other file)."""
         csv_path = Path(self.doc.file).parent / file
         try:
+            base = Path(self.doc.file).parent.resolve()
             resolved = csv_path.resolve()
-            found = resolved.is_file()
-        except (OSError, ValueError):  # e.g. a NUL byte in the name
-            resolved, found = csv_path, False
+            inside = resolved.is_relative_to(base)
+            found = inside and resolved.is_file()
+        except (OSError, ValueError, RuntimeError) as exc:  # a NUL byte, a symlink loop
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            self.error(path, f"CSV path is not usable: {reason[:200]}")
+            return None
         if resolved in self.csv_files:
             return self.csv_files[resolved]
+        if not inside:
+            self.error(
+                path,
+                "the CSV file must lie in the scenario's folder or below it",
+                hint="copy it beside the scenario",
+            )
+            return None
         if not found:
             self.error(path, f"CSV file not found: {resolved}")
             return None

@@ -188,9 +188,9 @@ class Builder:
             path = (base / text).resolve()
             inside = path.is_relative_to(base)
             found = inside and path.is_file()
-        except (OSError, ValueError) as exc:
+        except (OSError, ValueError, RuntimeError) as exc:  # a NUL byte, a symlink loop
             reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-            self.error(where, f"scenario path is not usable: {reason}")
+            self.error(where, f"scenario path is not usable: {reason[:200]}")
             return None
         if not inside:
             self.error(
