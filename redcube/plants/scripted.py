@@ -48,7 +48,7 @@ import numpy as np
 import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field
 
-from redcube.errors import Diagnostic, Location, SpecError
+from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError
 from redcube.plants.base import (
     REAL_EFFECTOR,
     DeviceDecl,
@@ -659,7 +659,8 @@ class _CsvTable:
         text, problem = _csv_text(path)
         if text is None:
             return None, [Diagnostic(Location(name, 1, 1), problem)]
-        lines = [(i + 1, line.rstrip("\r")) for i, line in enumerate(text.split("\n"))]
+        # Lines as YAML and the excerpts count them, so a place is where the caret shows it.
+        lines = list(enumerate(LINE_BREAK.split(text), start=1))
         lines = [(n, line) for n, line in lines if line.strip()]
         if not lines:
             return None, [Diagnostic(Location(name, 1, 1), "CSV file is empty: no header")]
