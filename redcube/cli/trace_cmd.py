@@ -1,4 +1,4 @@
-"""`redcube trace summary FILE`: behaviour timelines and counts of a run's trace."""
+"""`redcube trace summary FILE` and `redcube trace plot FILE`: reading a run's trace."""
 
 from __future__ import annotations
 
@@ -6,13 +6,15 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.table import Table
 
-from redcube.cli.common import EXIT_INVALID, guarded, out, print_diagnostics
+from redcube.cli.common import EXIT_INVALID, fail, guarded, out, print_diagnostics
 from redcube.errors import SpecError
-from redcube.runtime.trace import read_trace
+from redcube.runtime.trace import TraceSummary, read_trace
 
-app = typer.Typer(help="Read run traces.", no_args_is_help=True)
+app = typer.Typer(help="Read run traces: timelines, totals and plots.", no_args_is_help=True)
+
+STRIP_WIDTH = 60
+"""Characters of the strip chart drawn for each subsystem's timeline."""
 
 
 @app.command("summary")
@@ -20,46 +22,206 @@ app = typer.Typer(help="Read run traces.", no_args_is_help=True)
 def summary(
     trace: Annotated[Path, typer.Argument(help="A trace written by `redcube run --trace`.")],
     segments: Annotated[
-        int, typer.Option("--segments", min=0, help="Timeline segments to show per subsystem.")
+        int,
+        typer.Option(
+            "--segments", min=0, help="Timeline spans to list per subsystem (0: all of them)."
+        ),
     ] = 12,
 ) -> None:
-    """Print each subsystem's behaviour timeline and how often each behaviour ran."""
+    """Each subsystem's behaviour timeline and, per behaviour, its time and entries."""
     try:
         data = read_trace(trace)
     except SpecError as exc:
         print_diagnostics(exc.diagnostics)
         raise typer.Exit(EXIT_INVALID) from None
+    for line in summary_lines(data, segments):
+        out.print(line, markup=False)
+
+
+def summary_lines(data: TraceSummary, segments: int = 12) -> list[str]:
+    """What `trace summary` prints: a heading, the totals table, the timelines."""
     header, end = data.header, data.end
-    out.print(
-        f"trace of {header.get('spec')} (seed {header.get('seed')}), "
-        + (
-            f"ended at t = {end['t_ms'] / 1000:.3f} s by {end['reason']}"
-            if end
-            else "cut short (no end record)"
-        ),
-        markup=False,
-    )
+    lines = [
+        f"trace of {header.get('spec')} (seed {header.get('seed')}"
+        + (f", plant {header['plant']}" if header.get("plant") else "")
+        + f"): {data.last_ms / 1000:.3f} s simulated, "
+        + (f"ended by {end.get('reason')}" if end else "cut short (no end record)")
+    ]
     if end and end.get("message"):
-        out.print(f"  {end['message']}", markup=False)
-    counts = Table(show_edge=False)
-    for col in ("subsystem", "steps", "behaviour", "selected", "steps in it"):
-        counts.add_column(col)
-    for sub in sorted(data.timelines):
-        per_steps: dict[str, int] = {}
-        for seg in data.timelines[sub]:
-            per_steps[seg.behaviour] = per_steps.get(seg.behaviour, 0) + seg.steps
-        for i, (behaviour, n) in enumerate(sorted(data.selections[sub].items())):
-            counts.add_row(
-                sub if i == 0 else "",
-                str(data.steps[sub]) if i == 0 else "",
-                behaviour,
-                str(n),
-                str(per_steps.get(behaviour, 0)),
-            )
-    out.print(counts)
-    for sub in sorted(data.timelines):
+        lines.append(f"  {end['message']}")
+    subs = sorted(s for s, t in data.timelines.items() if t)
+    if not subs:
+        return [*lines, "no steps in the trace"]
+    lines += ["", *_totals_table(data, subs), ""]
+    lines.append(
+        "timelines: consecutive steps in one behaviour are one span; ×n = selected n times in a row"
+    )
+    lines += _strips(data, subs)
+    pad = max(len(s) for s in subs) + 1
+    for sub in subs:
         timeline = data.timelines[sub]
-        shown = timeline[:segments]
-        text = "  ".join(f"{s.behaviour}[{s.start_ms}–{s.end_ms} ms]" for s in shown)
-        more = f"  … {len(timeline) - len(shown)} more" if len(timeline) > len(shown) else ""
-        out.print(f"{sub}: {text}{more}", markup=False)
+        shown = timeline if segments == 0 else timeline[:segments]
+        spans = [
+            f"{s.behaviour}{f' ×{s.entries}' if s.entries > 1 else ''} "
+            f"{s.start_ms / 1000:.3f}–{s.end_ms / 1000:.3f} s"
+            for s in shown
+        ]
+        if len(shown) < len(timeline):
+            spans.append(f"… {len(timeline) - len(shown)} more (--segments 0 lists all)")
+        lines += _wrapped(f"{sub}:".ljust(pad), spans)
+    return lines
+
+
+def _totals_table(data: TraceSummary, subs: list[str]) -> list[str]:
+    heads = (
+        "subsystem",
+        "period",
+        "steps",
+        "behaviour",
+        "entries",
+        "spans",
+        "steps in it",
+        "time s",
+        "share",
+    )
+    rows: list[tuple[str, ...]] = []
+    total_ms = max(data.last_ms, 1)
+    for sub in subs:
+        for i, (name, t) in enumerate(data.behaviours.get(sub, {}).items()):
+            first = i == 0
+            rows.append(
+                (
+                    sub if first else "",
+                    f"{data.period_ms(sub)} ms" if first else "",
+                    str(data.steps[sub]) if first else "",
+                    name,
+                    str(t.entries),
+                    str(t.spans),
+                    str(t.steps),
+                    f"{t.time_ms / 1000:.3f}",
+                    f"{100 * t.time_ms / total_ms:.1f} %",
+                )
+            )
+    right = {1, 2, 4, 5, 6, 7, 8}
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(heads)]
+
+    def fmt(row: tuple[str, ...]) -> str:
+        cells = (
+            c.rjust(w) if i in right else c.ljust(w)
+            for i, (c, w) in enumerate(zip(row, widths, strict=True))
+        )
+        return "  ".join(cells).rstrip()
+
+    return [fmt(heads), "  ".join("-" * w for w in widths), *map(fmt, rows)]
+
+
+def _letters(names: list[str]) -> dict[str, str]:
+    """One character per behaviour for the strip chart: its initial when free."""
+    taken: dict[str, str] = {}
+    for name in names:
+        for c in (*name.upper(), *name.lower(), *"0123456789"):
+            if c.isalnum() and c not in taken.values():
+                taken[name] = c
+                break
+        else:
+            taken[name] = "?"
+    return taken
+
+
+def _strips(data: TraceSummary, subs: list[str]) -> list[str]:
+    """A strip chart per subsystem: each character is the behaviour active longest in its
+    1/STRIP_WIDTH of the run, or `*` where three or more spans share it (the subsystem
+    switches faster than the chart can show)."""
+    total = max(data.last_ms, 1)
+    width = STRIP_WIDTH
+    pad = max(len(s) for s in subs) + 1
+    lines = [" " * pad + f"0 s{f'{total / 1000:g} s':>{width - 3}}"]
+    for sub in subs:
+        names = list(data.behaviours.get(sub, {}))
+        letters = _letters(names)
+        cells: list[dict[str, float]] = [{} for _ in range(width)]
+        spans = [0] * width
+        for span in data.timelines[sub]:
+            first = span.start_ms * width // total
+            last = min(width - 1, max(first, (span.end_ms - 1) * width // total))
+            for i in range(first, last + 1):
+                lo, hi = i * total / width, (i + 1) * total / width
+                overlap = min(hi, span.end_ms) - max(lo, span.start_ms)
+                if overlap > 0:
+                    cells[i][span.behaviour] = cells[i].get(span.behaviour, 0) + overlap
+                    spans[i] += 1
+        strip = "".join(
+            "*" if n >= 3 else letters[max(c, key=c.__getitem__)] if c else " "
+            for c, n in zip(cells, spans, strict=True)
+        )
+        legend = ", ".join(f"{letters[n]} {n}" for n in names)
+        lines.append(f"{sub:<{pad}}{strip}  {legend}" + (", * several" if "*" in strip else ""))
+    return lines
+
+
+def _wrapped(head: str, items: list[str], width: int = 100) -> list[str]:
+    """`head` and the items separated by │, wrapped under the first item."""
+    lines: list[str] = []
+    line = ""
+    for item in items:
+        if line and len(head) + len(line) + 3 + len(item) > width:
+            lines.append(line)
+            line = ""
+        line += (" │ " if line else "") + item
+    lines.append(line)
+    return [(head if i == 0 else " " * len(head)) + " " + text for i, text in enumerate(lines)]
+
+
+@app.command("plot")
+@guarded
+def plot(
+    trace: Annotated[Path, typer.Argument(help="A trace written by `redcube run --trace`.")],
+    fields: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--field",
+            "-f",
+            help="A field to plot: SUBSYSTEM.memory.NAME or SUBSYSTEM.BUFFER.FIELD, with an "
+            "optional component (.z, .yaw, .0); several joined by commas share a panel. "
+            "Repeat for more panels. Default: the reference agent's tip height, tracked cube "
+            "position, gripper opening and STATUS (another spec: its memory fields that change).",
+        ),
+    ] = None,
+    out_file: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="The image to write (.png, .svg or .pdf); default: the trace's name with .png.",
+        ),
+    ] = None,
+) -> None:
+    """Plot fields of a trace over simulated time, with each subsystem's behaviours."""
+    from redcube.view.plot import FORMATS, figure, save
+    from redcube.view.series import Panel, parse_ref, read_fields
+
+    target = out_file if out_file is not None else trace.with_suffix(".png")
+    if target.suffix.lower().lstrip(".") not in FORMATS:
+        raise fail(
+            f"{target}: cannot write a plot as '{target.suffix or 'no suffix'}'; "
+            f"name a .png, .svg or .pdf file"
+        )
+    if not target.resolve().parent.is_dir():
+        raise fail(f"{target}: folder {target.resolve().parent} does not exist")
+    try:
+        panels = (
+            [Panel(tuple(parse_ref(p) for p in f.split(",") if p.strip())) for f in fields]
+            if fields
+            else None
+        )
+        data, drawn = read_fields(trace, panels)
+    except SpecError as exc:
+        print_diagnostics(exc.diagnostics)
+        raise typer.Exit(EXIT_INVALID) from None
+    if not drawn:
+        raise fail(
+            f"{trace}: no field to plot (nothing in the trace changes); name one with --field"
+        )
+    save(figure(data, drawn), target)
+    names = ", ".join(str(r) for panel, _ in drawn for r in panel.refs)
+    out.print(f"wrote {target}: {names}", markup=False)

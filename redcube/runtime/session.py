@@ -24,7 +24,7 @@ from redcube.plants.base import Plant, PlantRequest, Problem, spec_devices
 from redcube.plants.checking import check_plant_use
 from redcube.runtime.engine import Interpreter, RunOutcome
 from redcube.runtime.faults import describe, internal_fault, source_file, user_line
-from redcube.runtime.trace import TraceWriter
+from redcube.runtime.trace import TraceWriter, trace_layout
 from redcube.runtime.values import to_json
 from redcube.spec import ir
 
@@ -242,6 +242,7 @@ class _Run:
             "plant": system.plant.model if system.plant else None,
             "base_step_ms": system.base_step_ms,
             "subsystems": {s.name: s.period_ms for s in system.subsystems()},
+            **trace_layout(system),
         }
 
     def _duration_ms(self) -> int | None:

@@ -9,6 +9,7 @@ from typer.testing import CliRunner
 
 from redcube.cli import diagram, docs_cmd, run, trace_cmd, validate
 from redcube.cli.main import app
+from redcube.view import series
 
 SPEC = str(Path(__file__).resolve().parents[2] / "specs" / "examples" / "counter.yaml")
 
@@ -18,6 +19,7 @@ COMMANDS = [
     (diagram, "check_spec", ["diagram", SPEC, "--out", "OUT"]),
     (docs_cmd, "check_spec", ["docs", SPEC]),
     (trace_cmd, "read_trace", ["trace", "summary", SPEC]),
+    (series, "read_fields", ["trace", "plot", SPEC]),
 ]
 FAULTS = [
     ValueError("bad value"),
