@@ -488,10 +488,23 @@ agents:
                 meaning: "when the image was taken"
                 extension: "lets c1 age the measurement and estimate the belt speed"
         behaviours:
+          Wait:
+            meaning: no new image (none yet, or the frame was lost); nothing to measure
+            initial: not new(x_R)
+            terminal: true
+            extension: >-
+              the seed's Measure runs in every step on whatever image is in x_R; a camera
+              that loses frames leaves x_R empty at the start (reading it stops the run) or
+              holding the last image, which would be measured again and sent with a newer
+              time stamp
           Measure:
-            meaning: find the red cube in every image
-            initial: true
-            terminal: false
+            meaning: find the red cube in the new image
+            initial: new(x_R)
+            terminal: true
+            extension: >-
+              one step per image (the seed's has initial true and terminal false); R1 and r1_1
+              share their period, so the image arrives in the tick of the step and t is the
+              time it was taken
             transitions:
               - target: y_c
                 when: found
