@@ -29,7 +29,11 @@ def timed(tree: Path, spec: Path, limit: float) -> float | None:
     try:
         subprocess.run(
             [sys.executable, "-m", "redcube.cli", "validate", "-q", str(spec)],
-            cwd=tree, env=env, capture_output=True, timeout=limit, check=False,
+            cwd=tree,
+            env=env,
+            capture_output=True,
+            timeout=limit,
+            check=False,
         )
     except subprocess.TimeoutExpired:
         return None
@@ -44,10 +48,18 @@ def main() -> int:
     args = parser.parse_args()
     specs = sorted(ROOT.glob("specs/**/*.yaml"))
     specs = [s for s in specs if "scenario" not in s.parts and "scenarios" not in s.parts]
-    specs += [ROOT / "tests/spec/bad/sixteen_atoms.yaml", ROOT / "tests/spec/bad/memory_threshold_overlap.yaml"]
+    specs += [
+        ROOT / "tests/spec/bad/sixteen_atoms.yaml",
+        ROOT / "tests/spec/bad/memory_threshold_overlap.yaml",
+    ]
     with tempfile.TemporaryDirectory() as tmp:
         before = Path(tmp) / "before"
-        subprocess.run(["git", "worktree", "add", "--detach", str(before), args.before], cwd=ROOT, check=True, capture_output=True)
+        subprocess.run(
+            ["git", "worktree", "add", "--detach", str(before), args.before],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+        )
         try:
             print(f"{'spec':52} {'before (s)':>12} {'after (s)':>12}")
             for spec in specs:
@@ -58,7 +70,12 @@ def main() -> int:
                     figures.append(f"{min(done):.2f}" if done else f"> {args.limit:g}")
                 print(f"{str(spec.relative_to(ROOT)):52} {figures[0]:>12} {figures[1]:>12}")
         finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(before)], cwd=ROOT, check=False, capture_output=True)
+            subprocess.run(
+                ["git", "worktree", "remove", "--force", str(before)],
+                cwd=ROOT,
+                check=False,
+                capture_output=True,
+            )
     return 0
 
 

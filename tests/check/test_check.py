@@ -75,13 +75,11 @@ def test_the_broken_light_s_counterexample_is_the_shortest_and_replays_through_t
     lines = result.output.splitlines()
     assert (
         "no_green_while_crossing: never L1.green and controller.phase == RED: "
-        "violated after 49 steps"
-        in lines
+        "violated after 49 steps" in lines
     )
     assert (
         "lamps_never_conflict: never L1.green and (L1.red or L1.amber): "
-        "holds for every run (1-induction)"
-        in lines
+        "holds for every run (1-induction)" in lines
     )
     last = next(line for line in lines if line.strip().startswith("49 "))
     assert last.split() == ["49", "0.800", "Sense", "Cycle", "Hold", "true", "RED"]
