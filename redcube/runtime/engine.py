@@ -190,8 +190,12 @@ class Interpreter:
         *,
         progress: Callable[[int], None] | None = None,
         progress_every_ms: int = 100,
+        end_trace: bool = True,
     ) -> RunOutcome:
-        """Run until the duration, the plant finishing, an error or Ctrl-C; the trace is kept."""
+        """Run until the duration, the plant finishing, an error or Ctrl-C; the trace is kept.
+
+        With `end_trace` false the caller writes the trace's end record (the session does,
+        after the plant's summary and close, which can still fail)."""
         end_tick = None if duration_ms is None else -(-duration_ms // self.base_ms)
         every = max(1, progress_every_ms // self.base_ms)
         outcome: RunOutcome
@@ -212,7 +216,7 @@ class Interpreter:
             outcome = RunOutcome("error", self.t_ms, internal_fault(exc))
         except KeyboardInterrupt:
             outcome = RunOutcome("interrupted", self.t_ms, "interrupted by the user")
-        if self.trace is not None:
+        if self.trace is not None and end_trace:
             self.trace.end(outcome.t_ms, outcome.reason, outcome.message)
         return outcome
 

@@ -66,7 +66,11 @@ def source_file(obj: Any) -> str | None:
 
 
 def describe(exc: BaseException) -> str:
-    text = str(exc)
+    """`Type: message` of an exception (whose own `__str__` may fail: it is user code)."""
+    try:
+        text = str(exc)
+    except Exception:
+        text = "(its message could not be shown)"
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 

@@ -23,7 +23,7 @@ from redcube.errors import Diagnostic, Location, RunError, SpecError
 from redcube.plants.base import Plant, PlantRequest, Problem, spec_devices
 from redcube.plants.checking import check_plant_use
 from redcube.runtime.engine import Interpreter, RunOutcome
-from redcube.runtime.faults import describe, internal_fault, source_file, user_line
+from redcube.runtime.faults import describe, internal_fault, plant_fault, source_file, user_line
 from redcube.runtime.trace import TraceWriter, trace_layout
 from redcube.runtime.values import to_json
 from redcube.spec import ir
@@ -223,7 +223,7 @@ class _Run:
             )
             interp = self.interp
             callback = (lambda t_ms: progress(t_ms, interp)) if progress is not None else None
-            self.outcome = interp.run(self._duration_ms(), progress=callback)
+            self.outcome = interp.run(self._duration_ms(), progress=callback, end_trace=False)
         except RunError as exc:
             self.outcome = RunOutcome("error", self._t_ms(), str(exc))
         except KeyboardInterrupt:
@@ -269,11 +269,11 @@ class _Run:
             try:
                 self.plant_summary = to_json(self.plant.summary())
             except Exception as exc:
-                self._fail(f"plant {type(self.plant).__name__}.summary() raised {describe(exc)}")
+                self._fail(plant_fault(self.plant, "summarising the run", self._t_ms(), exc))
             try:
                 self.plant.close()
             except Exception as exc:
-                self._fail(f"plant {type(self.plant).__name__}.close() raised {describe(exc)}")
+                self._fail(plant_fault(self.plant, "closing", self._t_ms(), exc))
         if self.trace is None and self.options.trace is not None:
             try:  # the run stopped before the trace was opened: it still gets its end
                 self.trace = TraceWriter(self.options.trace, header=self._header())
@@ -282,9 +282,9 @@ class _Run:
         if self.trace is not None and not self.trace.ended:
             self.trace.end(self.outcome.t_ms, self.outcome.reason, self.outcome.message)
 
-    def _fail(self, message: str) -> None:
+    def _fail(self, error: RunError | str) -> None:
         if self.outcome.reason != "error":
-            self.outcome = RunOutcome("error", self.outcome.t_ms, message)
+            self.outcome = RunOutcome("error", self.outcome.t_ms, str(error))
 
 
 def json_safe(value: Any) -> Any:

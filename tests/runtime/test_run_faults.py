@@ -262,16 +262,12 @@ def test_the_plant_raising_in_its_summary(tmp_path):
     message = ended.report["message"]
     assert ended.report["outcome"] == "error"
     assert message.startswith(
-        "plant Faulty.summary() raised ZeroDivisionError: integer division or modulo by zero"
+        "t = 0.100 s: plant Faulty raised ZeroDivisionError: integer division or modulo by zero"
+        " while summarising the run\n  at "
     )
+    assert message.endswith('return {"ticks": self.t_ms // 0}  # FAULT summary')
     assert ended.stderr.startswith(f"error: the run stopped: {message}\n")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Interpreter.run ends the trace (reason 'duration') before the session asks the "
-    "plant for its summary, so the later error never reaches the trace "
-    "(redcube/runtime/engine.py run, redcube/runtime/session.py _Run.close)",
-)
 def test_the_plant_raising_in_its_summary_ends_the_trace_with_the_error(tmp_path):
     assert_ended_with_error(run_faulty(tmp_path, plant="summary"))

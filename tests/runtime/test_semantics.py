@@ -6,6 +6,7 @@ import pytest
 
 from redcube.errors import RunError
 from redcube.runtime.engine import Interpreter
+from redcube.spec.load import check_spec
 from tests.runtime.helpers import load, run_trace, steps_of, write_spec
 
 TWO_RATES = """
@@ -160,8 +161,13 @@ def test_no_initial_condition_holding_stops_with_the_atoms(tmp_path):
         "          n: {type: int, init: 0}\n",
         "          n: {type: int, init: 0}\n          m: {type: int, init: 5}\n",
     )
-    system = load(write_spec(tmp_path, text))  # numeric atom: only a warning at validate time
-    outcome = Interpreter(system).run(20)
+    # validate proves the gap (an error); the interpreter still guards against one at run
+    # time, so run the system the checker built anyway.
+    result = check_spec(write_spec(tmp_path, text), load_code=True)
+    assert [d.message.split(":")[0] for d in result.errors] == [
+        "initial conditions in c are not exhaustive"
+    ]
+    outcome = Interpreter(result.system).run(20)
     assert outcome.reason == "error"
     assert "no initial condition holds" in outcome.message
     assert (
