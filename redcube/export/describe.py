@@ -68,6 +68,7 @@ def describe(system: ir.System, diagnostics: list[Diagnostic], *, source: str,
     for i, sub in enumerate(system.subsystems(), start=1):
         blocks += _subsystem(sub, f"2.{i}", figures, system.facts)
     blocks += _time_steps(system, f"2.{len(system.subsystems()) + 1}")
+    blocks += _properties(system, f"2.{len(system.subsystems()) + 2}")
     return Document(f"{system.name}: formal description", tuple(blocks), figures_dir)
 
 
@@ -247,3 +248,29 @@ def _time_steps(system: ir.System, number: str) -> list[Block]:
                                "common divisor of all time steps."),)))
     out += time_tables(system)
     return out
+
+
+def _properties(system: ir.System, number: str) -> list[Block]:
+    """The spec's safety properties, each with its meaning; `redcube check` decides them."""
+    if not system.properties:
+        return []
+    items = tuple(
+        (
+            strong(p.name),
+            text(f": {p.kind} "),
+            code(p.text),
+            *((text(f" — {p.meaning}"),) if p.meaning else ()),
+        )
+        for p in system.properties
+    )
+    return [
+        Heading(2, number, (text("Safety properties"),)),
+        Paragraph(
+            (
+                text("The system must satisfy these in every run; "),
+                code("redcube check"),
+                text(" decides each (see docs/properties.md)."),
+            )
+        ),
+        Bullets(items),
+    ]

@@ -178,3 +178,14 @@ def test_markdown_parses_as_intended(traffic) -> None:
     html = parser.render(text)
     assert "<em>" not in html.replace("<em>Block</em>", "")
     assert "<script" not in html and "RED_AMBER" in html
+
+
+def test_the_safety_properties_are_described_with_their_meaning() -> None:
+    result = check_spec(TRAFFIC_LIGHT)
+    text = render(result.system, result.diagnostics, "md", source="t.yaml", figures_dir="")
+    section = text[text.index("Safety properties") :]
+    for p in result.system.properties:
+        assert f"never `{p.text}`" in section or f"always `{p.text}`" in section
+        assert p.meaning in section
+    latex_text = render(result.system, result.diagnostics, "latex", source="t.yaml", figures_dir="")
+    assert "Safety properties" in latex_text
