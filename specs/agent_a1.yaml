@@ -9,8 +9,9 @@
 redcube: 1
 name: red_cube_picker
 description: >
-  A 6-DOF arm with a continuously controlled two-finger gripper throws the red cubes that
-  ride a conveyor into a container, seen by one RGB camera.
+  A 6-DOF arm with a continuously controlled two-finger gripper picks the red cubes that
+  ride a conveyor, seen by one RGB camera, carries each over a container and releases it
+  there (the seed's "throws" them into the container).
 
 assumptions:
   belt_speed_max:
@@ -521,3 +522,12 @@ agents:
                       belt_height: 0.10
                       belt_direction: [1, 0, 0]
                 set: {T_CG_c: T_CG, w: w, t_img: t}
+
+# Safety properties of the design, decided by `redcube check` (docs/properties.md).
+properties:
+  busy_only_while_placing:
+    never: c1.STATUS == BUSY and c1 in Pick
+    meaning: the gripper is never reported holding a cube while c1 is still picking one
+  free_only_while_picking:
+    never: c1 in Place and c1.STATUS == FREE
+    meaning: c1 never carries on placing once the gripper is reported empty
