@@ -91,6 +91,12 @@ def test_the_broken_light_s_counterexample_is_the_shortest_and_replays_through_t
     assert replay(model.system, scenario, prop) == 80  # t = 0.8 s, as the table says
 
 
+def test_the_reference_agent_s_own_properties_hold() -> None:
+    result = CliRunner().invoke(app_(), ["check", str(A1)])
+    assert result.exit_code == 0, result.output
+    assert result.output.count("holds for every run") == 2, result.output
+
+
 def test_the_shipped_properties_hold() -> None:
     result = CliRunner().invoke(app_(), ["check", str(LIGHT)])
     assert result.exit_code == 0, result.output
