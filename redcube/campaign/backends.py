@@ -17,6 +17,7 @@ import multiprocessing
 import multiprocessing.connection
 import os
 import signal
+import socket
 import time
 from collections import deque
 from collections.abc import Sequence
@@ -346,12 +347,30 @@ class RayBackend:
         if self.address is None:
             options |= {"num_cpus": self.jobs, "object_store_memory": RAY_OBJECT_STORE}
         else:
+            reachable(self.address)
             options["address"] = self.address
         try:
             ray.init(**options)
         except (ConnectionError, RuntimeError, ValueError, TimeoutError) as exc:
             where = f"the Ray cluster at {self.address}" if self.address else "a local Ray instance"
             raise CampaignError(f"cannot start or reach {where}: {exc}") from None
+
+
+def reachable(address: str, timeout_s: float = 10.0) -> None:
+    """Refuse at once a cluster address nothing answers at (Ray itself retries for minutes).
+
+    `auto` and addresses without a port are left to Ray, which says quickly when it finds
+    no cluster.
+    """
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    if not host or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s).close()
+    except OSError as exc:
+        raise CampaignError(
+            f"cannot start or reach the Ray cluster at {address}: {exc.strerror or exc}"
+        ) from None
 
 
 def _ray_crash(exc: BaseException) -> str:

@@ -63,9 +63,9 @@ def grasp_errors(report: dict[str, Any]) -> list[float]:
     ]
 
 
-def plant_figures(report: dict[str, Any]) -> dict[str, float]:
+def plant_figures(report: dict[str, Any]) -> dict[str, float | int]:
     """The numeric entries of a plant's own summary, nested keys joined by dots."""
-    out: dict[str, float] = {}
+    out: dict[str, float | int] = {}
 
     def walk(node: Any, prefix: str, depth: int) -> None:
         if isinstance(node, dict):
@@ -77,7 +77,7 @@ def plant_figures(report: dict[str, Any]) -> dict[str, float]:
                 walk(v, f"{prefix}.{k}" if prefix else str(k), depth + 1)
         elif isinstance(node, (int, float)) and not isinstance(node, bool):
             if math.isfinite(node):
-                out[prefix] = float(node)
+                out[prefix] = node
 
     walk(report.get("plant") or {}, "", 0)
     return out
