@@ -2,14 +2,25 @@
 
 from __future__ import annotations
 
+import textwrap
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-from rich.table import Table
+from rich.progress import (
+    BarColumn,
+    Progress,
+    TaskProgressColumn,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 
-from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, is_terminal, out, print_diagnostics
+from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, out, print_diagnostics
+from redcube.cli.text import table
 from redcube.errors import SpecError
 from redcube.runtime.engine import Interpreter
 from redcube.runtime.session import RunOptions, run_system
@@ -62,52 +73,162 @@ def run(
         gui=gui,
         check_contracts=debug,
     )
-    show = not quiet and is_terminal()
     try:
-        if show:
-            with Progress(
-                TextColumn("[bold]{task.description}"),
-                BarColumn(),
-                TextColumn("{task.fields[info]}"),
-                TimeElapsedColumn(),
-                transient=True,
-            ) as bar:
-                task = bar.add_task("running", total=None, info="")
-
-                def progress(t_ms: int, interp: Interpreter) -> None:
-                    extra = interp.plant.progress_text() if interp.plant is not None else ""
-                    bar.update(
-                        task, info=f"t = {t_ms / 1000:.1f} s" + (f"  {extra}" if extra else "")
-                    )
-
-                outcome = run_system(result.system, options, progress)
-        else:
-            outcome = run_system(result.system, options)
+        with progress_for(quiet) as progress:
+            outcome = run_system(result.system, options, progress)
     except SpecError as exc:
         print_diagnostics(exc.diagnostics)
         err.print(f"{spec}: nothing was run", markup=False)
         raise typer.Exit(EXIT_INVALID) from None
     if not quiet:
         print_summary(outcome.report)
-    kept = [
-        f"{what} kept in {p}" for what, p in (("trace", trace), ("report", report)) if p is not None
-    ]
+    written = written_files(options)
+    kept = ", ".join(f"{what} kept in {path}" for what, path in written)
     if outcome.outcome.reason == "interrupted":
-        err.print("run interrupted" + (": " + ", ".join(kept) if kept else ""), markup=False)
+        err.print("run interrupted" + (": " + kept if kept else ""), markup=False)
         raise typer.Exit(130)
     if outcome.outcome.reason == "error":
         err.print(f"error: the run stopped: {outcome.outcome.message}", markup=False)
         if kept:
-            err.print(", ".join(kept), markup=False)
+            err.print(kept, markup=False)
         raise typer.Exit(EXIT_INVALID)
+    if written and not quiet:
+        out.print("wrote " + ", ".join(f"{what} {path}" for what, path in written), markup=False)
     raise typer.Exit(EXIT_OK)
 
 
+def written_files(options: RunOptions) -> list[tuple[str, Path]]:
+    """(what, path) of every output of the run that exists: report, trace, video, …"""
+    outputs = (
+        ("report", options.report),
+        ("trace", options.trace),
+        ("video", options.video),
+    )
+    return [(what, path) for what, path in outputs if path is not None and path.exists()]
+
+
+@contextmanager
+def progress_for(quiet: bool) -> Iterator[Callable[[int, Interpreter], None] | None]:
+    """The run's progress: a bar on a terminal, a line every PROGRESS_EVERY_S of wall time
+    elsewhere (a CI log, a file), nothing when quiet. On stderr: stdout keeps the summary."""
+    if quiet:
+        yield None
+    elif err.is_terminal:
+        with ProgressBar() as bar:
+            yield bar
+    else:
+        yield ProgressLines(err.print)
+
+
+def _total(interp: Interpreter) -> int | None:
+    return interp.duration_ms if interp.duration_ms and interp.duration_ms > 0 else None
+
+
+def _plant_text(interp: Interpreter) -> str:
+    try:
+        return interp.plant.progress_text() if interp.plant is not None else ""
+    except Exception:  # a plant's words for the bar are not worth stopping the run
+        return ""
+
+
+class ProgressBar:
+    """On a terminal: percentage of the simulated duration, times, an estimate of the rest."""
+
+    def __init__(self) -> None:
+        self.bar = Progress(
+            TextColumn("[bold]running"),
+            BarColumn(),
+            TaskProgressColumn(),
+            TextColumn("{task.fields[info]}"),
+            TimeElapsedColumn(),
+            TextColumn("elapsed, about"),
+            TimeRemainingColumn(),
+            TextColumn("left"),
+            console=err,
+            transient=True,
+        )
+        self.task = self.bar.add_task("running", total=None, info="")
+
+    def __enter__(self) -> ProgressBar:
+        self.bar.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.bar.__exit__(*exc)
+
+    def __call__(self, t_ms: int, interp: Interpreter) -> None:
+        total = _total(interp)
+        extra = _plant_text(interp)
+        info = f"t = {t_ms / 1000:.1f}" + (f" / {total / 1000:g} s" if total else " s")
+        self.bar.update(
+            self.task,
+            total=total,
+            completed=t_ms,
+            info=info + (f"  {extra}" if extra else ""),
+        )
+
+
+PROGRESS_EVERY_S = 10.0
+"""Off a terminal, a progress line every this many seconds of wall time."""
+
+
+class ProgressLines:
+    """Off a terminal: one line every `every_s` seconds of wall time, e.g.
+    `t = 12.0 s of 75 s simulated (16 %), 20 s elapsed, about 1 min 45 s left; …`."""
+
+    def __init__(
+        self,
+        write: Callable[..., None],
+        every_s: float = PROGRESS_EVERY_S,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.write, self.every_s, self.clock = write, every_s, clock
+        self.start = clock()
+        self.next = self.start + every_s
+
+    def __call__(self, t_ms: int, interp: Interpreter) -> None:
+        now = self.clock()
+        if now < self.next:
+            return
+        self.next = now + self.every_s
+        elapsed = now - self.start
+        total = _total(interp)
+        line = f"t = {t_ms / 1000:.1f} s"
+        if total:
+            line += f" of {total / 1000:g} s simulated ({100 * t_ms / total:.0f} %)"
+        line += f", {_duration(elapsed)} elapsed"
+        if total and t_ms > 0:
+            line += f", about {_duration(elapsed * (total - t_ms) / t_ms)} left"
+        extra = _plant_text(interp)
+        self.write(line + (f"; {extra}" if extra else ""), markup=False)
+
+
+def _duration(seconds: float) -> str:
+    seconds = max(0, round(seconds))
+    minutes, s = divmod(seconds, 60)
+    hours, m = divmod(minutes, 60)
+    if hours:
+        return f"{hours} h {m} min"
+    return f"{m} min {s} s" if m else f"{s} s"
+
+
+COMPUTE_NOTE = (
+    "compute: CPU time of one step (selection, transition functions, terminal condition) on "
+    "the interpreter's thread; the plant, the video and the trace are not in it. overruns: "
+    "steps whose compute time exceeded the subsystem's period (on a controller this fast, the "
+    "step would have missed its deadline)."
+)
+
+
 def print_summary(report: dict) -> None:
+    """The end of a run: times and outcome, the plant's score, each subsystem's steps,
+    compute times, overruns and behaviours."""
+    factor = report.get("real_time_factor")
     out.print(
         f"ran {report['spec']}: {report['sim_time_s']:.3f} s simulated "
         f"in {report['wall_time_s']:.2f} s "
-        f"(real-time factor {report['real_time_factor']}), stopped by {report['outcome']}",
+        + (f"(real-time factor {factor:.3g}), " if isinstance(factor, (int, float)) else "")
+        + f"stopped by {report['outcome']}",
         markup=False,
     )
     plant = report.get("plant", {})
@@ -119,28 +240,33 @@ def print_summary(report: dict) -> None:
             f"of {plant['non_targets_spawned']}",
             markup=False,
         )
-    table = Table(title=None, show_edge=False)
-    for col in (
+    heads = (
         "subsystem",
         "period",
         "steps",
-        "p50 ms",
+        "compute p50 ms",
         "p99 ms",
         "max ms",
         "overruns",
-        "behaviours (selected)",
-    ):
-        table.add_column(col)
+        "behaviours (times selected)",
+    )
+    rows = []
     for name, t in report["subsystems"].items():
         picks = report["behaviours"][name]["selected"]
-        table.add_row(
-            name,
-            f"{t['period_ms']} ms",
-            str(t["steps"]),
-            f"{t['compute_ms']['p50']:.3f}",
-            f"{t['compute_ms']['p99']:.3f}",
-            f"{t['compute_ms']['max']:.3f}",
-            str(t["overruns"]),
-            ", ".join(f"{b} {n}" for b, n in picks.items()),
+        rows.append(
+            (
+                name,
+                f"{t['period_ms']} ms",
+                str(t["steps"]),
+                f"{t['compute_ms']['p50']:.3f}",
+                f"{t['compute_ms']['p99']:.3f}",
+                f"{t['compute_ms']['max']:.3f}",
+                str(t["overruns"]),
+                ", ".join(f"{b} {n}" for b, n in picks.items()),
+            )
         )
-    out.print(table)
+    if rows:
+        for line in table(heads, rows, right=(1, 2, 3, 4, 5, 6)):
+            out.print(line, markup=False)
+        for line in textwrap.wrap(COMPUTE_NOTE, 100):
+            out.print(line, markup=False)

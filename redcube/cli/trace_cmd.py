@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from redcube.cli.common import EXIT_INVALID, fail, guarded, out, print_diagnostics
+from redcube.cli.text import table
 from redcube.errors import SpecError
 from redcube.runtime.trace import TraceSummary, read_trace
 
@@ -102,17 +103,7 @@ def _totals_table(data: TraceSummary, subs: list[str]) -> list[str]:
                     f"{100 * t.time_ms / total_ms:.1f} %",
                 )
             )
-    right = {1, 2, 4, 5, 6, 7, 8}
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(heads)]
-
-    def fmt(row: tuple[str, ...]) -> str:
-        cells = (
-            c.rjust(w) if i in right else c.ljust(w)
-            for i, (c, w) in enumerate(zip(row, widths, strict=True))
-        )
-        return "  ".join(cells).rstrip()
-
-    return [fmt(heads), "  ".join("-" * w for w in widths), *map(fmt, rows)]
+    return table(heads, rows, right=(1, 2, 4, 5, 6, 7, 8))
 
 
 def _letters(names: list[str]) -> dict[str, str]:

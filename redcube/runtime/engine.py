@@ -22,10 +22,23 @@ from redcube.runtime.trace import TraceWriter
 from redcube.spec import ir
 from redcube.spec.types import conforms
 
+STEP_CLOCK = time.thread_time_ns
+"""What a step is charged: the CPU time of the thread running it (selection, transition
+functions, terminal condition). Other programs sharing the cores, the video encoder (a
+process of its own) and the plant's work between steps are not charged to it; wall-clock
+time would charge whatever else the machine did meanwhile."""
+
 
 @dataclass
 class StepTimes:
-    """Compute time of every step of one subsystem, in nanoseconds."""
+    """Compute time of every step of one subsystem, in nanoseconds (STEP_CLOCK).
+
+    An overrun is a step whose compute time exceeded the subsystem's period: the step alone
+    took longer than the time until the subsystem's next step, so on a real controller of
+    this speed it would have missed its deadline. It measures the step, not the tick: the
+    sensing before it, the other subsystems' steps in the same tick and the plant are not
+    in it.
+    """
 
     period_ms: int
     ns: array
@@ -65,7 +78,7 @@ class Interpreter:
         plant: Plant | None = None,
         trace: TraceWriter | None = None,
         check_contracts: bool = False,
-        clock: Callable[[], int] = time.perf_counter_ns,
+        clock: Callable[[], int] = STEP_CLOCK,
     ) -> None:
         devices_used = [d for d in system.devices if self._bound(system, d)]
         if devices_used and plant is None:
@@ -89,6 +102,7 @@ class Interpreter:
             if self._readers(subs, d.name)
         ]
         self.tick = 0
+        self.duration_ms: int | None = None
         for runner in self.runners.values():
             runner.want_atoms = trace is not None
 
@@ -195,7 +209,10 @@ class Interpreter:
         """Run until the duration, the plant finishing, an error or Ctrl-C; the trace is kept.
 
         With `end_trace` false the caller writes the trace's end record (the session does,
-        after the plant's summary and close, which can still fail)."""
+        after the plant's summary and close, which can still fail). `progress` is called
+        every `progress_every_ms` of simulated time with the time; `self.duration_ms` holds
+        the duration meanwhile (for a progress bar)."""
+        self.duration_ms = duration_ms
         end_tick = None if duration_ms is None else -(-duration_ms // self.base_ms)
         every = max(1, progress_every_ms // self.base_ms)
         outcome: RunOutcome

@@ -185,7 +185,9 @@ def run_system(
         run.close()
     if run.plant is not None:
         seed = run.plant_seed
-    report = build_report(system, run.interp, run.outcome, run.wall_s, seed, run.plant_summary)
+    report = rounded(
+        build_report(system, run.interp, run.outcome, run.wall_s, seed, run.plant_summary)
+    )
     if options.report is not None:
         options.report.write_text(json.dumps(json_safe(report), indent=2) + "\n", encoding="utf-8")
     return RunResult(run.outcome, report)
@@ -299,6 +301,26 @@ def json_safe(value: Any) -> Any:
     if value is None or isinstance(value, (str, int, float)):
         return value
     return repr(value)
+
+
+REPORT_DIGITS = 6
+"""The report's numbers: 6 significant digits, and never fewer decimals than 3 (a time in
+seconds keeps its milliseconds)."""
+
+
+def rounded(value: Any) -> Any:
+    """`value` with every float rounded as REPORT_DIGITS says (2.9210000000000003 is
+    2.921); what is not a float is left as it is."""
+    if isinstance(value, float):
+        if not math.isfinite(value) or value == 0.0:
+            return value
+        digits = max(3, REPORT_DIGITS - 1 - math.floor(math.log10(abs(value))))
+        return round(value, digits)
+    if isinstance(value, dict):
+        return {k: rounded(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return type(value)(rounded(v) for v in value)
+    return value
 
 
 def _plant_seed(plant: Plant) -> int:
