@@ -178,8 +178,15 @@ def _import_installed(module_name: str, what: str) -> ModuleType:
 def _local_path(spec_dir: Path, module_name: str) -> Path | None:
     base = spec_dir.joinpath(*module_name.split("."))
     for path in (base.with_suffix(".py"), base / "__init__.py"):
-        if path.is_file():
-            return path.resolve()
+        try:
+            if path.is_file():
+                return path.resolve()
+        except OSError as exc:  # a name longer than the file system allows
+            shown = module_name if len(module_name) <= 60 else module_name[:60] + "…"
+            raise BindingError(
+                f"module '{shown}' cannot be a file beside the spec: {exc.strerror or exc}",
+                hint="a module's name is a short Python name",
+            ) from None
     return None
 
 
