@@ -67,9 +67,17 @@ def _definitions(path: Path, name: str, depth: int = 0) -> tuple[Path, ast.stmt]
             for alias in node.names:
                 if (alias.asname or alias.name) == name and depth < MAX_IMPORT_DEPTH:
                     sibling = path.parent.joinpath(*node.module.split(".")).with_suffix(".py")
-                    if sibling.is_file():
+                    if _is_file(sibling):
                         found = _definitions(sibling, alias.name, depth + 1)
     return found
+
+
+def _is_file(path: Path) -> bool:
+    """Whether `path` is a file; False for a name the file system refuses (too long)."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
 
 
 def names_defined(path: Path) -> list[str]:
