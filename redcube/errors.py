@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -30,10 +31,12 @@ class Diagnostic:
     severity: str = "error"  # "error" or "warning"
     hint: str | None = None
 
-    def render(self, with_excerpt: bool = True) -> str:
+    def render(self, with_excerpt: bool = True, lines: Sequence[str] | None = None) -> str:
+        """The diagnostic as printed; `lines` are its file's (see `source_lines`), when the
+        caller has them: a file read for every one of thousands of diagnostics is slow."""
         text = f"{self.location}: {self.severity}: {self.message}"
         if with_excerpt:
-            excerpt = source_excerpt(self.location)
+            excerpt = source_excerpt(self.location, lines)
             if excerpt:
                 text += "\n" + excerpt
         if self.hint:
@@ -45,18 +48,27 @@ LINE_BREAK = re.compile("\r\n|[\n\r\x85\u2028\u2029]")
 """YAML's line breaks: the loader's line numbers count these, so the excerpt must too."""
 
 
-def source_excerpt(loc: Location) -> str:
-    """The source line at `loc` with a caret under the column ('' when unreadable)."""
+def source_lines(file: str) -> list[str] | None:
+    """The lines of a file as the loader counts them (None when it cannot be read)."""
+    try:
+        path = Path(file)
+        if not path.is_file() or path.stat().st_size > 8 * 1024 * 1024:
+            return None
+        text = path.read_bytes().decode("utf-8-sig", errors="replace")
+    except (OSError, ValueError):
+        return None
+    return LINE_BREAK.split(text)
+
+
+def source_excerpt(loc: Location, lines: Sequence[str] | None = None) -> str:
+    """The source line at `loc` with a caret under the column ('' when unreadable);
+    `lines` are the file's, when the caller has read them already."""
     if loc.line <= 0:
         return ""
-    try:
-        path = Path(loc.file)
-        if not path.is_file() or path.stat().st_size > 8 * 1024 * 1024:
-            return ""
-        text = path.read_bytes().decode("utf-8-sig", errors="replace")
-    except OSError:
+    if lines is None:
+        lines = source_lines(loc.file)
+    if lines is None:
         return ""
-    lines = LINE_BREAK.split(text)
     if loc.line > len(lines):
         return ""
     line = lines[loc.line - 1].replace("\t", " ")
@@ -66,6 +78,20 @@ def source_excerpt(loc: Location) -> str:
     line = "".join(c if c.isprintable() else "\ufffd" for c in line)
     caret = " " * (max(loc.col, 1) - 1) + "^"
     return f"  {line}\n  {caret}"
+
+
+def render_all(diagnostics: Iterable[Diagnostic], with_excerpt: bool = True) -> str:
+    """Diagnostics as printed, one after the other; each file is read once for the excerpts."""
+    files: dict[str, list[str] | None] = {}
+    out = []
+    for d in diagnostics:
+        lines = None
+        if with_excerpt and d.location.line > 0:
+            if d.location.file not in files:
+                files[d.location.file] = source_lines(d.location.file)
+            lines = files[d.location.file]
+        out.append(d.render(with_excerpt and lines is not None, lines))
+    return "\n".join(out)
 
 
 class RedcubeError(Exception):
@@ -86,7 +112,7 @@ class SpecError(RedcubeError):
         return [d for d in self.diagnostics if d.severity == "error"]
 
     def render(self, with_excerpt: bool = True) -> str:
-        return "\n".join(d.render(with_excerpt) for d in self.diagnostics)
+        return render_all(self.diagnostics, with_excerpt)
 
     def __str__(self) -> str:
         return self.render(with_excerpt=False)

@@ -10,7 +10,7 @@ from typing import Any, TypeVar
 import typer
 from rich.console import Console
 
-from redcube.errors import Diagnostic
+from redcube.errors import Diagnostic, render_all
 
 EXIT_OK = 0
 EXIT_INVALID = 1
@@ -21,9 +21,10 @@ err = Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
 
 
 def print_diagnostics(diagnostics: list[Diagnostic]) -> None:
-    """Diagnostics to stderr as `file:line:col: severity: message`, excerpt and hint."""
-    for d in diagnostics:
-        err.print(d.render(), markup=False)
+    """Diagnostics to stderr as `file:line:col: severity: message`, excerpt and hint (each
+    file read once, however many diagnostics it has)."""
+    if diagnostics:
+        err.print(render_all(diagnostics), markup=False)
 
 
 F = TypeVar("F", bound=Callable[..., Any])

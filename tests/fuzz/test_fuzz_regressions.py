@@ -66,3 +66,29 @@ def test_a_fifo_is_not_opened(tmp_path: Path) -> None:
     os.mkfifo(tmp_path / "fifo.csv")
     (d,) = _scripted(tmp_path, "fifo.csv")  # reading it would wait for a writer forever
     assert d.message.startswith("CSV file not found")
+
+
+def test_thousands_of_diagnostics_read_their_file_once(tmp_path: Path, monkeypatch) -> None:
+    """A mutant with 1000 copies of a bad transition gave 4000 errors; printing each read
+    the 300 KB file again for its excerpt (38 s). The file is read once per command."""
+    from typer.testing import CliRunner
+
+    import redcube.errors
+    from redcube.cli.main import app
+
+    bad = "              - {target: memory, set: {n: nope}}\n" * 500
+    spec = SPEC.replace("plant: {model: scripted, scenario: loop.yaml}\n", "")
+    spec = spec.replace("Run: {initial: true, terminal: false}", "Run:")
+    memory = "        memory: {n: {type: int}}\n"
+    spec = spec.replace("        behaviours:\n", memory + "        behaviours:\n")
+    spec += "            initial: true\n            terminal: false\n"
+    spec += "            transitions:\n" + bad
+    (tmp_path / "spec.yaml").write_text(spec)
+    reads = []
+    real = redcube.errors.source_lines
+    monkeypatch.setattr(redcube.errors, "source_lines", lambda f: reads.append(f) or real(f))
+    result = CliRunner().invoke(app, ["validate", str(tmp_path / "spec.yaml")])
+    assert result.exit_code == 1
+    assert result.output.count("error: unknown name 'nope'") == 500
+    assert result.output.count("set: {n: nope}") == 500  # every excerpt is there
+    assert reads == [str(tmp_path / "spec.yaml")]
