@@ -1,14 +1,17 @@
 # ruff: noqa: E501  (a benchmark's report lines read better unwrapped)
 """The reference agent's score over many seeds: per-seed table, totals, failures.
 
-Runs `specs/agent_a1.yaml` on a scenario for each seed (in parallel worker processes, one
-per core by default), as `redcube run --seed N --report ...` would, and prints:
-per seed — red cubes spawned / binned / missed / dropped, other cubes binned, the median
-grasp error, the real-time factor and the p99 step compute of each subsystem; then the
-totals against the bar (≥ 98 % of red cubes binned, no other cube binned, median grasp
-error ≤ 3 mm), and every cube that was not handled as it should have been.
+A thin use of `redcube sweep`: it runs the campaign that
+`redcube sweep SPEC --scenario F --seeds 1-10 --jobs N --out DIR` runs (into `--out`, which
+is then resumable and can be summarised and plotted with `redcube sweep summary DIR
+--plots`, or into a temporary folder), and prints from its reports: per seed — red cubes
+spawned / binned / missed / dropped, other cubes binned, the median grasp error, the
+real-time factor and the p99 step compute of each subsystem; then the totals against the
+bar (>= 98 % of red cubes binned, no other cube binned, median grasp error <= 3 mm), and
+every cube that was not handled as it should have been.
 
-Run: python benchmarks/a1_seeds.py [--scenario FILE] [--seeds 1-10] [--workers 2] [--json OUT]
+Run: python benchmarks/a1_seeds.py [--spec F] [--scenario F] [--seeds 1-10] [--workers 2]
+     [--duration S] [--out DIR] [--json OUT]
 """
 
 from __future__ import annotations
@@ -17,43 +20,55 @@ import argparse
 import json
 import statistics
 import sys
-from concurrent.futures import ProcessPoolExecutor
+import tempfile
 from pathlib import Path
+
+from redcube.campaign.backends import LocalBackend
+from redcube.campaign.plan import CampaignRequest, make_plan
+from redcube.campaign.store import prepare
+from redcube.campaign.summary import grasp_errors, summarise
+from redcube.campaign.sweep import run_sweep
+from redcube.errors import SpecError
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def run_one(args: tuple[str, str, int]) -> dict:
-    spec, scenario, seed = args
-    from redcube.runtime.session import RunOptions, run_system
-    from redcube.spec.load import load_spec
-
-    system = load_spec(spec)
-    result = run_system(system, RunOptions(seed=seed, scenario=Path(scenario)))
-    report = result.report
-    # The cell's counts and cubes (the report's plant section) beside the run's own keys.
-    return {**report, **report.get("plant", {}), "seed": seed}
-
-
-def seeds_of(text: str) -> list[int]:
-    out: list[int] = []
-    for part in text.split(","):
-        lo, _, hi = part.partition("-")
-        out += list(range(int(lo), int(hi or lo) + 1))
-    return out
+def run_campaign(args: argparse.Namespace, folder: Path) -> list[dict]:
+    """The campaign's reports, each with the cell's counts and cubes beside the run's keys."""
+    request = CampaignRequest(
+        spec=Path(args.spec),
+        scenarios=(Path(args.scenario),),
+        seeds=args.seeds,
+        duration_s=args.duration,
+    )
+    plan = make_plan(request)
+    store = prepare(folder)
+    run_sweep(plan, store, LocalBackend(workers=args.workers, log_dir=store.logs))
+    summary = summarise(store)
+    assert summary is not None
+    return [{**r, **(r.get("plant") or {}), "seed": r["seed"]} for r in summary.reports]
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument("--spec", default=str(ROOT / "specs" / "agent_a1.yaml"))
     parser.add_argument("--scenario", default=str(ROOT / "specs" / "scenarios" / "default.yaml"))
     parser.add_argument("--seeds", default="1-10")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--duration", type=float, default=None, help="simulated s per run")
+    parser.add_argument("--out", type=Path, default=None, help="keep the campaign folder here")
     parser.add_argument("--json", type=Path, default=None, help="write every report here")
     args = parser.parse_args()
-    seeds = seeds_of(args.seeds)
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        reports = list(pool.map(run_one, [(args.spec, args.scenario, s) for s in seeds]))
+    try:
+        if args.out is not None:
+            reports = run_campaign(args, args.out)
+        else:
+            with tempfile.TemporaryDirectory(prefix="a1-seeds-") as tmp:
+                reports = run_campaign(args, Path(tmp))
+    except SpecError as exc:
+        for d in exc.diagnostics:
+            print(d.render(), file=sys.stderr)
+        return 1
     if args.json:
         args.json.write_text(json.dumps(reports, indent=1))
     print(f"scenario {Path(args.scenario).name}, seeds {args.seeds}")
@@ -61,13 +76,12 @@ def main() -> int:
         f"{'seed':>4} {'red':>4} {'binned':>6} {'missed':>6} {'dropped':>7} {'other binned':>12} "
         f"{'grasp mm':>8} {'RTF':>5} {'p99 c1':>7} {'p99 e1_1':>8} {'p99 r1_1':>8}"
     )
-    errors, failures = [], []
+    errors, failures, broken = [], [], []
     for r in reports:
-        errs = [
-            c["grasp_error_mm"]
-            for c in r["cubes"]
-            if c["target"] and c["grasp_error_mm"] is not None
-        ]
+        if r["job"]["status"] != "ok" or "targets_spawned" not in r:
+            broken.append(r)
+            continue
+        errs = grasp_errors(r)
         errors += errs
         t = r["subsystems"]
         print(
@@ -80,20 +94,23 @@ def main() -> int:
         for c in r["cubes"]:
             if c["target"] != (c["outcome"] == "binned"):
                 failures.append((r["seed"], c))
-    spawned = sum(r["targets_spawned"] for r in reports)
-    binned = sum(r["targets_binned"] for r in reports)
-    others = sum(r["non_targets_binned"] for r in reports)
+    ok = [r for r in reports if r not in broken]
+    spawned = sum(r["targets_spawned"] for r in ok)
+    binned = sum(r["targets_binned"] for r in ok)
+    others = sum(r["non_targets_binned"] for r in ok)
     median = statistics.median(errors) if errors else float("nan")
     share = binned / spawned if spawned else float("nan")
     print(
         f"total: {binned}/{spawned} red cubes binned ({100 * share:.1f} %), other cubes binned: {others}, "
         f"median grasp error {median:.2f} mm"
     )
-    ok = share >= 0.98 and others == 0 and median <= 3.0
+    met = share >= 0.98 and others == 0 and median <= 3.0 and not broken
     print(
         "bar (>= 98 % binned, 0 others binned, median grasp error <= 3 mm):",
-        "met" if ok else "NOT met",
+        "met" if met else "NOT met",
     )
+    for r in broken:
+        print(f"  seed {r['seed']}: the run failed: {r['job']['message']}")
     for seed, c in failures:
         print(
             f"  seed {seed}: cube {c['id']} {c['color']} size {c['size_m'] * 1000:.1f} mm yaw "
