@@ -20,11 +20,12 @@ from typing import Any
 from redcube import __version__
 from redcube.campaign.overrides import apply
 from redcube.campaign.plan import Job
-from redcube.campaign.variant import check_doc, scenario_file
+from redcube.campaign.variant import scenario_file
 from redcube.errors import SpecError
 from redcube.runtime.faults import internal_fault
 from redcube.runtime.session import RunOptions, run_system
 from redcube.spec import ir
+from redcube.spec.load import check_doc
 from redcube.spec.source import parse_yaml
 
 OK_OUTCOMES = ("finished", "duration")

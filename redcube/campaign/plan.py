@@ -28,11 +28,11 @@ from redcube.campaign.overrides import (
     read_grids,
     read_sets,
 )
-from redcube.campaign.variant import check_doc, scenario_file
+from redcube.campaign.variant import scenario_file
 from redcube.errors import Diagnostic, Location, SpecError
 from redcube.runtime.session import RunOptions, plant_request
 from redcube.spec import ir
-from redcube.spec.load import CheckResult
+from redcube.spec.load import CheckResult, check_doc
 from redcube.spec.source import LocatedDoc, load_yaml
 
 MAX_JOBS = 100_000

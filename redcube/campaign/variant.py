@@ -7,7 +7,6 @@ job runs exactly the spec and scenario that were checked.
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import tempfile
 from collections.abc import Iterator, Sequence
@@ -20,27 +19,7 @@ import yaml
 from redcube.campaign.overrides import Override, apply_data
 from redcube.errors import Diagnostic, Location, SpecError
 from redcube.spec import ir
-from redcube.spec.build import Builder
-from redcube.spec.check import check_system
-from redcube.spec.load import CheckResult, sorted_diagnostics
-from redcube.spec.model import SpecModel
-from redcube.spec.source import LocatedDoc, load_yaml, validate_model
-
-
-def check_doc(doc: LocatedDoc, *, load_code: bool) -> CheckResult:
-    """Build and check a spec document as `check_spec` does a file (`load_code` to run it)."""
-    try:
-        model = validate_model(SpecModel, doc)
-    except SpecError as exc:
-        return CheckResult(doc.file, None, sorted_diagnostics(exc.diagnostics))
-    builder = Builder(model, doc, load_code=load_code)
-    system = builder.build()
-    diagnostics = list(builder.diagnostics)
-    if not any(d.severity == "error" for d in diagnostics):
-        more, facts = check_system(system)
-        diagnostics += more
-        system = dataclasses.replace(system, facts=tuple(facts))
-    return CheckResult(doc.file, system, sorted_diagnostics(diagnostics))
+from redcube.spec.source import load_yaml
 
 
 @contextmanager

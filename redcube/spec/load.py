@@ -11,7 +11,7 @@ from redcube.spec import ir
 from redcube.spec.build import Builder
 from redcube.spec.check import check_system
 from redcube.spec.model import SpecModel
-from redcube.spec.source import load_yaml, validate_model
+from redcube.spec.source import LocatedDoc, load_yaml, validate_model
 
 
 @dataclass
@@ -59,9 +59,17 @@ def check_spec(path: str | Path, *, load_code: bool = False) -> CheckResult:
                     )
                 ]
             )
-        model = validate_model(SpecModel, doc)
     except SpecError as exc:
         return CheckResult(name, None, sorted_diagnostics(exc.diagnostics))
+    return check_doc(doc, load_code=load_code)
+
+
+def check_doc(doc: LocatedDoc, *, load_code: bool = False) -> CheckResult:
+    """Build and check a spec already read (a file, or an overridden variant of one)."""
+    try:
+        model = validate_model(SpecModel, doc)
+    except SpecError as exc:
+        return CheckResult(doc.file, None, sorted_diagnostics(exc.diagnostics))
     builder = Builder(model, doc, load_code=load_code)
     system = builder.build()
     diagnostics = list(builder.diagnostics)
@@ -69,7 +77,7 @@ def check_spec(path: str | Path, *, load_code: bool = False) -> CheckResult:
         more, facts = check_system(system)
         diagnostics += more
         system = dataclasses.replace(system, facts=tuple(facts))
-    return CheckResult(name, system, sorted_diagnostics(diagnostics))
+    return CheckResult(doc.file, system, sorted_diagnostics(diagnostics))
 
 
 def load_spec(path: str | Path) -> ir.System:
