@@ -47,6 +47,22 @@ def run(
     video: Annotated[
         Path | None, typer.Option("--video", help="Write an MP4 of the camera and a side view.")
     ] = None,
+    rerun: Annotated[
+        Path | None,
+        typer.Option(
+            "--rerun",
+            help="Write a Rerun recording (.rrd) of the run: camera, detections, poses, "
+            "behaviours and fields on one timeline (needs the rerun extra).",
+        ),
+    ] = None,
+    rerun_fields: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--rerun-field",
+            help="A field the recording plots (as in `redcube trace plot --field`); repeat "
+            "for more. Default: the reference agent's set, or every memory field.",
+        ),
+    ] = None,
     gui: Annotated[
         bool, typer.Option("--gui", help="Show the PyBullet window (needs a display).")
     ] = False,
@@ -70,6 +86,8 @@ def run(
         trace=trace,
         report=report,
         video=video,
+        rerun=rerun,
+        rerun_fields=tuple(rerun_fields or ()),
         gui=gui,
         check_contracts=debug,
     )
@@ -103,6 +121,7 @@ def written_files(options: RunOptions) -> list[tuple[str, Path]]:
         ("report", options.report),
         ("trace", options.trace),
         ("video", options.video),
+        ("Rerun recording", options.rerun),
     )
     return [(what, path) for what, path in outputs if path is not None and path.exists()]
 

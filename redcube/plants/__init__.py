@@ -10,6 +10,7 @@ add theirs through the entry-point group `redcube.plants`; a spec may also name 
 from redcube.plants.base import (
     REAL_EFFECTOR,
     REAL_RECEPTOR,
+    Body,
     DeviceDecl,
     Plant,
     PlantRequest,
@@ -26,6 +27,7 @@ __all__ = [
     "BUILTIN",
     "REAL_EFFECTOR",
     "REAL_RECEPTOR",
+    "Body",
     "DeviceDecl",
     "Plant",
     "PlantRequest",

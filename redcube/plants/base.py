@@ -10,7 +10,9 @@ methods your world needs, inherit the rest).
 The interpreter's use of a plant, per tick of the base step (see docs/semantics.md):
 `sense(device)` once for each device whose period divides the tick, then the
 subsystems' steps, then `actuate(device, values)` for each command written in the tick,
-then `advance(base_step_ms)`. `finished` is asked before every tick.
+then `advance(base_step_ms)`. `finished` is asked before every tick. Two optional hooks
+let viewers see the run: `observe(view)` hands the plant the run's view once (a video can
+show each subsystem's behaviour), `bodies()` gives ground-truth poses for a recording.
 """
 
 from __future__ import annotations
@@ -18,10 +20,13 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from redcube.errors import Diagnostic
 from redcube.spec.types import ValueType
+
+if TYPE_CHECKING:
+    from redcube.runtime.observe import RunView
 
 REAL_EFFECTOR = "real_effector"
 REAL_RECEPTOR = "real_receptor"
@@ -133,6 +138,25 @@ class Problem:
     key: bool = False  # point at the key (a name that should not be there), not its value
 
 
+@dataclass(frozen=True)
+class Body:
+    """A body of the world as a viewer draws it: its pose in frame 0 (`xyz` in m, `quat`
+    as x, y, z, w) and, optionally, a box of `size` (m, full edges) of colour `rgb`
+    (0..1). A camera gives its 3x3 pinhole matrix `intrinsics` and `image_size` (width,
+    height) and names its `device`; its frame is the optical one (x right, y down, z
+    forward). `static`: it never moves (drawn once)."""
+
+    xyz: tuple[float, float, float]
+    quat: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+    size: tuple[float, float, float] | None = None
+    rgb: tuple[float, float, float] | None = None
+    label: str | None = None
+    intrinsics: tuple[tuple[float, float, float], ...] | None = None
+    image_size: tuple[int, int] | None = None
+    device: str | None = None
+    static: bool = False
+
+
 class Plant:
     """Base class of every plant. Subclass it, declare `devices`, write `sense` and
     `advance`; everything else has a default.
@@ -209,6 +233,20 @@ class Plant:
     def progress_text(self) -> str:
         """A few words for the progress bar, e.g. 'red cubes binned 2/3'."""
         return ""
+
+    # -- watching a run (optional) ------------------------------------------------------
+    def observe(self, view: RunView) -> None:
+        """Called once before the first tick with the run's view (redcube.runtime.observe):
+        each subsystem's behaviour, memory and last writes, kept up to date after every
+        tick's commit. A plant that draws what the agent does (a video with the behaviours
+        on it) keeps it and reads it when it draws; the view is never the agent's channel.
+        Default: ignored."""
+
+    def bodies(self) -> Mapping[str, Body]:
+        """The world's bodies now, by stable names, for viewers (`redcube run --rerun`):
+        ground truth, never an agent channel. Asked every few tens of simulated
+        milliseconds while a recording is written. Default: none."""
+        return {}
 
     def close(self) -> None:
         """Release the world's resources; called once, however the run ended."""

@@ -22,6 +22,7 @@ import numpy as np
 
 from redcube.errors import Diagnostic, SpecError
 from redcube.plants.base import (
+    Body,
     DeviceDecl,
     Plant,
     PlantRequest,
@@ -151,6 +152,57 @@ class ConveyorCellPlant(Plant):
         binned = sum(c.target and c.outcome == "binned" for c in cubes)
         return f"red cubes binned {binned}/{sum(c.target for c in cubes)}"
 
+    def bodies(self) -> dict[str, Body]:
+        """Ground truth for viewers: the TCP, every cube still simulated (a binned one
+        stays where it lies), and, static, the camera, the belt's top and the container."""
+        cell = self.cell
+        position, rotation = cell.tcp_pose()
+        out = {"tcp": Body(_xyz(position), _quat(rotation), label="TCP")}
+        for record in cell.cubes:
+            pose = cell.cube_pose(record.id)
+            if pose is not None:
+                side = float(record.size_m)
+                out[f"cubes/{record.id}"] = Body(
+                    _xyz(pose[0]),
+                    _quat(pose[1]),
+                    (side, side, side),
+                    tuple(float(c) for c in record.rgb),
+                    f"{record.id} {record.color}",
+                )
+        if self.camera is not None:
+            position, rotation = cell.camera_pose()
+            cfg = cell.config.camera
+            out["camera"] = Body(
+                _xyz(position),
+                _quat(rotation),
+                label=self.camera,
+                intrinsics=tuple(tuple(float(v) for v in row) for row in cell.camera_intrinsics()),
+                image_size=(cfg.width, cfg.height),
+                device=self.camera,
+                static=True,
+            )
+        belt = cell.config.belt
+        top = np.array(belt.pose.xyz) - np.array([0.0, 0.0, belt.slat_thickness / 2])
+        out["belt"] = Body(
+            _xyz(top),
+            _quat(belt.pose.rotation()),
+            (belt.length, belt.width, belt.slat_thickness),
+            (0.35, 0.35, 0.38),
+            "belt",
+            static=True,
+        )
+        box = cell.config.container
+        floor = np.array(box.pose.xyz) - np.array([0.0, 0.0, box.wall_thickness / 2])
+        out["container"] = Body(
+            _xyz(floor),
+            _quat(box.pose.rotation()),
+            (box.inner_size[0], box.inner_size[1], box.wall_thickness),
+            (0.55, 0.4, 0.25),
+            "container (floor)",
+            static=True,
+        )
+        return out
+
     def summary(self) -> dict[str, Any]:
         data = self.cell.summary()
         data["cubes"] = [_cube(c) for c in data["cubes"]]
@@ -165,6 +217,18 @@ class ConveyorCellPlant(Plant):
                 self.video.close()
         finally:
             self.cell.close()
+
+
+def _xyz(v: Any) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def _quat(rotation: Any) -> tuple[float, float, float, float]:
+    """x, y, z, w of a 3x3 rotation."""
+    import pinocchio as pin
+
+    q = pin.Quaternion(np.asarray(rotation, dtype=float)).coeffs()
+    return (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
 
 
 def _int_or(value: Any, default: int) -> int:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import time
 from array import array
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -17,7 +17,8 @@ import numpy as np
 from redcube.errors import RunError
 from redcube.plants.base import Plant
 from redcube.runtime.compiled import StepResult, SubsystemRunner
-from redcube.runtime.faults import internal_fault, plant_fault
+from redcube.runtime.faults import describe, internal_fault, plant_fault
+from redcube.runtime.observe import Observer, RunView
 from redcube.runtime.trace import TraceWriter
 from redcube.spec import ir
 from redcube.spec.types import conforms
@@ -79,6 +80,7 @@ class Interpreter:
         trace: TraceWriter | None = None,
         check_contracts: bool = False,
         clock: Callable[[], int] = STEP_CLOCK,
+        observers: Sequence[Observer] = (),
     ) -> None:
         devices_used = [d for d in system.devices if self._bound(system, d)]
         if devices_used and plant is None:
@@ -103,6 +105,9 @@ class Interpreter:
         ]
         self.tick = 0
         self.duration_ms: int | None = None
+        self.observers = tuple(observers)
+        self.view = RunView(self.runners, self.base_ms)
+        """What observers and the plant see of the run after each tick (runtime/observe.py)."""
         for runner in self.runners.values():
             runner.want_atoms = trace is not None
 
@@ -131,10 +136,12 @@ class Interpreter:
     def step(self) -> None:
         tick, t_ms = self.tick, self.tick * self.base_ms
         plant = self.plant
+        sensed: dict[str, dict[str, Any]] = {}
         for device, every, readers, decl in self.sensors:
             if tick % every == 0:
                 values = self._sense(device, decl, t_ms)
                 if values is not None:
+                    sensed[device] = values
                     for sub, buf in readers:
                         self.runners[sub].deliver(buf, values)
         t = t_ms / 1000.0
@@ -160,6 +167,13 @@ class Interpreter:
                     raise plant_fault(plant, f"actuating {device}", t_ms, exc) from None
                 if self.trace is not None:
                     self.trace.actuate(t_ms, device, values)
+        self.view._after_tick(t_ms, results, sensed)
+        for observer in self.observers:
+            try:
+                observer.tick(self.view)
+            except Exception as exc:
+                raise observer_fault(observer, t_ms, exc) from None
+        if plant is not None:
             try:
                 plant.advance(self.base_ms)
             except Exception as exc:
@@ -217,6 +231,7 @@ class Interpreter:
         every = max(1, progress_every_ms // self.base_ms)
         outcome: RunOutcome
         try:
+            self._start_watching()
             while True:
                 if end_tick is not None and self.tick >= end_tick:
                     outcome = RunOutcome("duration", self.t_ms)
@@ -237,6 +252,19 @@ class Interpreter:
             self.trace.end(outcome.t_ms, outcome.reason, outcome.message)
         return outcome
 
+    def _start_watching(self) -> None:
+        """Hand the view to the plant (`Plant.observe`) and start the observers."""
+        if self.plant is not None:
+            try:
+                self.plant.observe(self.view)
+            except Exception as exc:
+                raise plant_fault(self.plant, "starting to observe the run", 0, exc) from None
+        for observer in self.observers:
+            try:
+                observer.start(self.view)
+            except Exception as exc:
+                raise observer_fault(observer, 0, exc) from None
+
     def _finished(self) -> bool:
         try:
             return bool(self.plant.finished)  # type: ignore[union-attr]
@@ -247,6 +275,11 @@ class Interpreter:
 
     def timing(self) -> dict[str, dict[str, Any]]:
         return {name: t.summary() for name, t in self.times.items()}
+
+
+def observer_fault(observer: Observer, t_ms: int, exc: BaseException) -> RunError:
+    """The RunError for an observer (a video, a recording) that raised."""
+    return RunError(f"t = {t_ms / 1000:.3f} s: {observer.name} failed: {describe(exc)}")
 
 
 def check_sensed(device: ir.Device, values: Any) -> str | None:

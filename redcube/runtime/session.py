@@ -24,6 +24,7 @@ from redcube.plants.base import Plant, PlantRequest, Problem, spec_devices
 from redcube.plants.checking import check_plant_use
 from redcube.runtime.engine import Interpreter, RunOutcome
 from redcube.runtime.faults import describe, internal_fault, plant_fault, source_file, user_line
+from redcube.runtime.observe import Observer
 from redcube.runtime.trace import TraceWriter, trace_layout
 from redcube.runtime.values import to_json
 from redcube.spec import ir
@@ -42,6 +43,10 @@ class RunOptions:
     video: Path | None = None
     gui: bool = False
     check_contracts: bool = False
+    rerun: Path | None = None
+    """Write a Rerun recording here (redcube/view/rerun_log.py; needs the rerun extra)."""
+    rerun_fields: tuple[str, ...] = ()
+    """Fields the recording shows as time series (`trace plot` paths); none: the default set."""
 
 
 @dataclass
@@ -170,6 +175,7 @@ def run_system(
         (options.trace, "trace"),
         (options.report, "report"),
         (options.video, "video"),
+        (options.rerun, "Rerun recording"),
     ):
         writable(path, what)
     if options.scenario is not None and system.plant is None:
@@ -177,8 +183,13 @@ def run_system(
     if (options.gui or options.video is not None) and system.plant is None:
         raise _refuse("--gui" if options.gui else "--video", "the spec has no plant")
     started = None if system.plant is None else plant_request(system, options)
+    recorded = None
+    if options.rerun is not None:
+        from redcube.view.rerun_log import check_request
+
+        recorded = check_request(system, options.rerun_fields)
     seed = 0 if options.seed is None else options.seed
-    run = _Run(system, options)
+    run = _Run(system, options, recorded)
     try:
         run.go(started, progress)
     finally:
@@ -196,9 +207,11 @@ def run_system(
 class _Run:
     """The parts of one run, kept so that whatever fails, the report can still be built."""
 
-    def __init__(self, system: ir.System, options: RunOptions) -> None:
+    def __init__(self, system: ir.System, options: RunOptions, recorded: Any = None) -> None:
         self.system = system
         self.options = options
+        self.recorded = recorded  # the fields a Rerun recording shows, when one is written
+        self.observers: list[Observer] = []
         self.plant: Plant | None = None
         self.trace: TraceWriter | None = None
         self.interp: Interpreter | None = None
@@ -220,8 +233,18 @@ class _Run:
                 self.plant_seed = _plant_seed(self.plant)
             if options.trace is not None:
                 self.trace = TraceWriter(options.trace, header=self._header())
+            if options.rerun is not None:
+                from redcube.view.rerun_log import RerunRecorder
+
+                self.observers.append(
+                    RerunRecorder(options.rerun, system, self.plant, self.recorded or ())
+                )
             self.interp = Interpreter(
-                system, plant=self.plant, trace=self.trace, check_contracts=options.check_contracts
+                system,
+                plant=self.plant,
+                trace=self.trace,
+                check_contracts=options.check_contracts,
+                observers=self.observers,
             )
             interp = self.interp
             callback = (lambda t_ms: progress(t_ms, interp)) if progress is not None else None
@@ -266,7 +289,13 @@ class _Run:
         return self.interp.t_ms if self.interp is not None else 0
 
     def close(self) -> None:
-        """Summarise and close the plant, end the trace: each step whatever the others did."""
+        """Close the observers, summarise and close the plant, end the trace: each step
+        whatever the others did."""
+        for observer in self.observers:
+            try:
+                observer.close()
+            except Exception as exc:
+                self._fail(f"{observer.name} failed: {describe(exc)}")
         if self.plant is not None:
             try:
                 self.plant_summary = to_json(self.plant.summary())

@@ -91,15 +91,7 @@ class _Collector:
     seen: dict[str, dict[str, set[str]]] = field(default_factory=dict)
 
     def source(self, ref: FieldRef) -> tuple[str, str, str]:
-        """The (subsystem, target, name) whose records hold the values of `ref`."""
-        if ref.target == "memory":
-            return (ref.sub, "memory", ref.name)
-        inputs = _layout(self.header).get(ref.sub, {}).get("inputs", {})
-        if ref.target in inputs:
-            peer = str(inputs[ref.target].get("from", ""))
-            sub, _, buf = peer.partition(".")
-            return (sub, buf, ref.name)
-        return (ref.sub, ref.target, ref.name)
+        return source_of(ref, self.header)
 
     def visit(self, record: dict[str, Any]) -> None:
         if record.get("type") != "step":
@@ -125,6 +117,19 @@ class _Collector:
                     key = (sub, buf, name)
                     if key in self.wanted:
                         self.wanted[key].append((t_ms, value))
+
+
+def source_of(ref: FieldRef, header: dict[str, Any]) -> tuple[str, str, str]:
+    """(subsystem, `memory` or output buffer, field) whose values are those of `ref`: an
+    input buffer's are its peer's writes."""
+    if ref.target == "memory":
+        return (ref.sub, "memory", ref.name)
+    inputs = _layout(header).get(ref.sub, {}).get("inputs", {})
+    if ref.target in inputs:
+        peer = str(inputs[ref.target].get("from", ""))
+        sub, _, buf = peer.partition(".")
+        return (sub, buf, ref.name)
+    return (ref.sub, ref.target, ref.name)
 
 
 def _layout(header: dict[str, Any]) -> dict[str, Any]:
@@ -246,7 +251,7 @@ def _series(
     values = [s[1] for s in samples]
     levels: list[str] | None = None
     if kind == "pose":
-        data = np.array([_pose_parts(v) for v in values], dtype=float).reshape(-1, 6)
+        data = np.array([pose_parts(v) for v in values], dtype=float).reshape(-1, 6)
         data[:, 3:] = np.degrees(np.unwrap(data[:, 3:], axis=0))
         parts = [(["x", "y", "z"], unit or "m"), (["yaw"], "deg")]
         if ref.component is not None:
@@ -259,7 +264,7 @@ def _series(
         ]
     if kind == "vector":
         width = max((len(v) for v in values if isinstance(v, list)), default=0)
-        rows = [[_number(x) for x in v] if isinstance(v, list) else [] for v in values]
+        rows = [[to_number(x) for x in v] if isinstance(v, list) else [] for v in values]
         data = np.array([(r + [math.nan] * width)[:width] for r in rows], dtype=float)
         data = data.reshape(-1, width)
         labels = list(VECTOR_NAMES) if width <= 3 else [str(i) for i in range(width)]
@@ -276,7 +281,7 @@ def _series(
         shown = [str(v).lower() if kind == "bool" else str(v) for v in values]
         data = np.array([index.get(v, math.nan) for v in shown], dtype=float).reshape(-1, 1)
         return [Series(ref, kind, unit, [""], t, data, levels, source)]
-    data = np.array([_number(v) for v in values], dtype=float).reshape(-1, 1)
+    data = np.array([to_number(v) for v in values], dtype=float).reshape(-1, 1)
     return [Series(ref, "number", unit, [""], t, data, None, source)]
 
 
@@ -293,14 +298,15 @@ def _guess_kind(samples: list[tuple[int, Any]]) -> str:
     return "number"
 
 
-def _number(value: Any) -> float:
+def to_number(value: Any) -> float:
+    """A traced number as a float (NaN for what is not one)."""
     try:
         return float(value)
     except (TypeError, ValueError):
         return math.nan
 
 
-def _pose_parts(value: Any) -> list[float]:
+def pose_parts(value: Any) -> list[float]:
     """x, y, z, roll, pitch, yaw (rad, ZYX) of a traced pose."""
     try:
         x, y, z = (float(v) for v in value["xyz"])

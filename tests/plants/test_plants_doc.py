@@ -151,7 +151,9 @@ def test_the_progress_text_is_the_docs(doc_folder: Path) -> None:
     plant = tank(doc_folder, initial_m=0.43)
     plant.actuate("V1", {"open": True})
     assert plant.progress_text() == "level 0.43 m, valve open"
-    assert "`t = 42.5 s  level 0.43 m, valve open`" in DOC.read_text(encoding="utf-8")
+    text = " ".join(DOC.read_text(encoding="utf-8").split())
+    assert "`t = 42.5 / 90 s level 0.43 m, valve open`" in text  # the bar
+    assert "simulated (47 %), 20 s elapsed, about 22 s left; level 0.43 m, valve open`" in text
 
 
 def test_the_tank_refuses_bad_params_at_their_key(doc_folder: Path) -> None:

@@ -1,0 +1,98 @@
+"""Watching a run from outside its steps: the run's view and the observers that read it.
+
+A video, a Rerun recording or any other viewer needs, tick by tick, what the subsystems
+are doing: the behaviour each is in, its memory, what it last wrote to each output buffer,
+what the devices gave. The interpreter keeps a `RunView` of that up to date after every
+tick's commit, and calls each `Observer` then; observers run outside the steps' timing, so
+what they cost is charged to no subsystem. The plant is handed the same view
+(`Plant.observe`), e.g. to draw each frame of its video.
+
+The view shows the run's own values (poses as `pinocchio.SE3`, vectors as arrays): read
+them, never change them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Written:
+    """The values last written to an output buffer, and the time of the step that wrote
+    them."""
+
+    t_ms: int
+    values: Mapping[str, Any]
+
+
+class RunView:
+    """A read-only view of a run in progress, as it stands after the last tick's commit."""
+
+    def __init__(self, runners: Mapping[str, Any], base_step_ms: int) -> None:
+        self._runners = runners
+        self.base_step_ms = base_step_ms
+        self.t_ms = -base_step_ms
+        """The time of the last tick made (before the first: minus one base step)."""
+        self._behaviour: dict[str, str] = {}
+        self._stepped_at: dict[str, int] = {}
+        self._written: dict[tuple[str, str], Written] = {}
+        self._sensed: Mapping[str, Mapping[str, Any]] = {}
+
+    @property
+    def subsystems(self) -> list[str]:
+        """The subsystems, in name order."""
+        return list(self._runners)
+
+    def behaviour(self, sub: str) -> str | None:
+        """The behaviour of the subsystem's latest step (None before its first)."""
+        return self._behaviour.get(sub)
+
+    def stepped(self, sub: str) -> bool:
+        """Whether the subsystem made a step in the last tick."""
+        return self._stepped_at.get(sub) == self.t_ms
+
+    def memory(self, sub: str) -> Mapping[str, Any]:
+        """The subsystem's memory now."""
+        return MappingProxyType(self._runners[sub].memory)
+
+    def written(self, sub: str, buffer: str) -> Written | None:
+        """What the subsystem last wrote to one of its output buffers, and when."""
+        return self._written.get((sub, buffer))
+
+    def sensed(self, device: str) -> Mapping[str, Any] | None:
+        """What the device gave in the last tick (None: not sensed, or nothing new)."""
+        return self._sensed.get(device)
+
+    def _after_tick(
+        self, t_ms: int, results: Iterable[tuple[Any, Any, int]], sensed: Mapping[str, Any]
+    ) -> None:
+        """The interpreter's update after a tick's commit."""
+        self.t_ms = t_ms
+        self._sensed = sensed
+        for runner, result, _ in results:
+            self._behaviour[runner.name] = result.behaviour
+            self._stepped_at[runner.name] = t_ms
+            for buffer, values in result.writes.items():
+                self._written[(runner.name, buffer)] = Written(t_ms, values)
+
+
+class Observer:
+    """Sees a run tick by tick, outside the steps' timing. Every method has a default that
+    does nothing; the run calls `start` before the first tick, `tick` after each tick's
+    commit and actuation (before the plant advances), `close` once, however the run ended.
+    What an observer raises stops the run with an error, like a plant's fault."""
+
+    name = "observer"
+    """How messages name it, e.g. 'the Rerun recording'."""
+
+    def start(self, view: RunView) -> None:
+        """The run is about to make its first tick."""
+
+    def tick(self, view: RunView) -> None:
+        """A tick has been made: `view` shows its results."""
+
+    def close(self) -> None:
+        """The run has ended; write what is left and release what is held."""

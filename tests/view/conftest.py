@@ -1,0 +1,61 @@
+"""One short run of the reference agent, shared by every test that looks at a run: its
+trace, report, video and Rerun recording come from the same ~6 s of simulated time (the
+short scenario's first red cube is picked at about 2.2 s and released over the container
+at about 4.3 s).
+
+The recording is written only when the rerun extra is installed; the tests that read it
+are skipped otherwise.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pytest
+from typer.testing import CliRunner
+
+from redcube.cli.main import app
+from redcube.view.rerun_log import rerun_available
+from tests.conftest import SPECS
+
+DURATION_S = "6"
+
+
+@dataclass
+class A1Run:
+    folder: Path
+    trace: Path
+    report_path: Path
+    video: Path
+    rerun: Path | None
+    output: str
+    report: dict[str, Any]
+
+
+@pytest.fixture(scope="session")
+def a1_run(tmp_path_factory) -> A1Run:
+    folder = tmp_path_factory.mktemp("a1_run")
+    trace, report, video = folder / "trace.jsonl", folder / "report.json", folder / "run.mp4"
+    rerun = folder / "run.rrd" if rerun_available() else None
+    args = [
+        "run",
+        str(SPECS / "agent_a1.yaml"),
+        "--scenario",
+        str(SPECS / "scenarios" / "short.yaml"),
+        "--duration",
+        DURATION_S,
+        "--trace",
+        str(trace),
+        "--report",
+        str(report),
+        "--video",
+        str(video),
+    ]
+    if rerun is not None:
+        args += ["--rerun", str(rerun)]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    return A1Run(folder, trace, report, video, rerun, result.output, json.loads(report.read_text()))
