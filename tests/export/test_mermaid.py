@@ -86,8 +86,19 @@ def test_every_generated_file_follows_the_rules(traffic, a1) -> None:
 MODULES = os.environ.get("REDCUBE_MERMAID_NODE_MODULES")
 
 
-@pytest.mark.skipif(not MODULES or shutil.which("node") is None,
-                    reason="Mermaid's parser is not installed (see the module docstring)")
+def _why_no_parser() -> str | None:
+    if not MODULES:
+        return ("Mermaid's parser is not installed: set REDCUBE_MERMAID_NODE_MODULES to a "
+                "node_modules folder holding mermaid and jsdom (.ci/run does)")
+    if shutil.which("node") is None:
+        return "Mermaid's parser needs node, which is not installed"
+    missing = [m for m in ("mermaid", "jsdom") if not (Path(MODULES) / m).is_dir()]
+    if missing:
+        return f"REDCUBE_MERMAID_NODE_MODULES={MODULES} holds no {' and no '.join(missing)}"
+    return None
+
+
+@pytest.mark.skipif(_why_no_parser() is not None, reason=str(_why_no_parser()))
 def test_mermaid_parser_accepts_every_file(traffic, a1, tmp_path: Path) -> None:
     texts = _all_texts(traffic, a1) | {"nasty": _nasty_graph()}
     files = []
