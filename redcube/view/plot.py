@@ -16,6 +16,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from redcube.runtime.trace import TraceSummary
 from redcube.view.series import Panel, Series
 
@@ -38,6 +40,8 @@ LINE_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"
 WIDTH_IN, PANEL_IN, BAND_IN = 11.0, 1.9, 0.42
 LABEL_EM = 0.0065
 """About the share of the time axis one character of a band's label takes."""
+SPARSE = 60
+"""A series of at most this many samples gets a marker at each."""
 SHADE_MIN = 0.004
 """Spans shorter than this share of the run are not shaded behind the curves."""
 DPI = 110
@@ -69,7 +73,7 @@ def figure(summary: TraceSummary, panels: Sequence[tuple[Panel, list[Series]]]) 
     end_s = max(summary.last_ms / 1000.0, 1e-3)
     for ax, (panel, group) in zip(axes, axes_panels, strict=False):
         _shade(ax, summary, group[0].ref.sub, colours)
-        _draw(ax, panel, group)
+        _draw(ax, panel, group, end_s)
     _bands(axes[-1], summary, rows, colours)
     axes[-1].set_xlim(0.0, end_s)
     axes[-1].set_xlabel("simulated time (s)")
@@ -102,20 +106,27 @@ def _split(series: list[Series]) -> list[list[Series]]:
     return groups
 
 
-def _draw(ax: Any, panel: Panel, group: list[Series]) -> None:
+def _draw(ax: Any, panel: Panel, group: list[Series], end_s: float) -> None:
     lines = 0
     several = len(group) > 1 or len(group[0].labels) > 1
     for s in group:
+        t, values = s.t_s, s.values
+        if len(t) and t[-1] < end_s:  # a value holds until it is written again
+            t, values = np.append(t, end_s), np.vstack([values, values[-1:]])
+        sparse = len(s.t_s) <= SPARSE
         for j, label in enumerate(s.labels):
             name = f"{s.ref.name}{'.' + label if label else ''}" if len(group) > 1 else label
+            colour = LINE_COLOURS[lines % len(LINE_COLOURS)]
             ax.plot(
-                s.t_s,
-                s.values[:, j],
+                t,
+                values[:, j],
                 drawstyle="steps-post",
-                color=LINE_COLOURS[lines % len(LINE_COLOURS)],
+                color=colour,
                 linewidth=1.4,
                 label=name or str(s.ref),
             )
+            if sparse:  # few writes: show when they came
+                ax.plot(s.t_s, s.values[:, j], "o", color=colour, markersize=3.5)
             lines += 1
     first = group[0]
     if first.levels is not None:
@@ -142,9 +153,10 @@ def _shade(ax: Any, summary: TraceSummary, sub: str, colours: dict[str, dict[str
     """The subsystem's behaviours behind the curves; spans too short to see are left out
     (a subsystem switching every step would stripe the panel)."""
     shortest = SHADE_MIN * summary.last_ms
-    for span in summary.timelines.get(sub, []):
-        if span.duration_ms < shortest:
-            continue
+    spans = [s for s in summary.timelines.get(sub, []) if s.duration_ms >= shortest]
+    if len(spans) < 2:
+        return  # one behaviour all along: nothing to tell apart
+    for span in spans:
         colour = colours.get(sub, {}).get(span.behaviour, "#ffffff")
         ax.axvspan(span.start_ms / 1000, span.end_ms / 1000, color=colour, alpha=0.28, lw=0)
 
