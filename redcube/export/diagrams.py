@@ -5,6 +5,10 @@ File names (one file per view and subsystem/behaviour, the extension by format):
 - `fsm_<subsystem>.<ext>`: one per subsystem;
 - `dfd_<subsystem>_<behaviour>.<ext>`: one per behaviour that has transition functions.
 
+A name longer than MAX_STEM characters (names may be as long as one likes; a file name has
+at most 255 bytes) is cut, with a hash of the whole name after it, so that each diagram
+still has a file of its own.
+
 `dot` and `mermaid` are plain text and always written. `svg`, `png` (and `pdf`, which the
 LaTeX description uses) are rendered from the DOT text by Graphviz's `dot` program when it
 is installed; when it is not, the DOT files are written instead and the result says why.
@@ -12,6 +16,7 @@ is installed; when it is not, the DOT files are written instead and the result s
 
 from __future__ import annotations
 
+import hashlib
 import shutil
 import subprocess
 from collections.abc import Iterable
@@ -27,6 +32,8 @@ from redcube.export.views import fsm_graph, structure_graph
 from redcube.spec import ir
 
 VIEWS = ("structure", "fsm", "dfd")
+MAX_STEM = 120
+"""The longest file name stem of a diagram (longer names are cut and hashed)."""
 TEXT_FORMATS = {"dot": ".dot", "mermaid": ".mmd"}
 RENDERED_FORMATS = {"svg": ".svg", "png": ".png", "pdf": ".pdf"}
 DOT_TIMEOUT_S = 60
@@ -45,6 +52,14 @@ class Diagram:
     graph: Graph
     subsystem: str | None = None
     behaviour: str | None = None
+
+    @property
+    def stem(self) -> str:
+        """The stem of the diagram's files: its name, cut and hashed when too long."""
+        if len(self.name) <= MAX_STEM:
+            return self.name
+        digest = hashlib.sha256(self.name.encode("utf-8")).hexdigest()[:12]
+        return f"{self.name[: MAX_STEM - len(digest) - 1]}_{digest}"
 
 
 @dataclass
@@ -125,7 +140,7 @@ def write_diagrams(items: list[Diagram], folder: Path, fmt: str) -> WriteResult:
     result = WriteResult()
     if fmt in TEXT_FORMATS:
         for d in items:
-            path = folder / f"{d.name}{TEXT_FORMATS[fmt]}"
+            path = folder / f"{d.stem}{TEXT_FORMATS[fmt]}"
             result.paths.append(_write(path, render_text(d, fmt)))
         return result
     program = dot_program()
@@ -135,6 +150,6 @@ def write_diagrams(items: list[Diagram], folder: Path, fmt: str) -> WriteResult:
             "the DOT files were written instead (install Graphviz, e.g. `apt-get install "
             f"graphviz`, then run `dot -T{fmt} FILE.dot -o FILE.{fmt}`)")
     for d in items:
-        dot_file = _write(folder / f"{d.name}.dot", render_text(d, "dot"))
+        dot_file = _write(folder / f"{d.stem}.dot", render_text(d, "dot"))
         result.paths.append(render_with_dot(dot_file, fmt, program) if program else dot_file)
     return result

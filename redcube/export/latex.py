@@ -109,8 +109,8 @@ def _figure(f: Figure, figures_dir: str) -> list[str]:
     caption = f"Figure {f.number}: {escape(f.caption)}."
     if not figures_dir:
         return [f"\\begin{{center}}\\fbox{{{caption} (not rendered)}}\\end{{center}}"]
-    pdf = f"{figures_dir}/{f.diagram.name}.pdf"
-    dot = escape(f"{figures_dir}/{f.diagram.name}.dot")
+    pdf = f"{figures_dir}/{f.diagram.stem}.pdf"
+    dot = escape(f"{figures_dir}/{f.diagram.stem}.dot")
     missing = (f"\\fbox{{\\parbox{{0.8\\linewidth}}{{\\centering Render \\texttt{{{dot}}} "
                f"with Graphviz: \\texttt{{dot -Tpdf}}}}}}")
     size = "width=\\linewidth,height=0.45\\textheight,keepaspectratio"

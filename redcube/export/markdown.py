@@ -67,7 +67,7 @@ def _table(t: Table) -> list[str]:
 def _figure(f: Figure, figures_dir: str) -> list[str]:
     caption = f"**Figure {f.number}.** {escape(f.caption)}."
     if figures_dir:
-        links = ", ".join(f"[{f.diagram.name}{ext}]({figures_dir}/{f.diagram.name}{ext})"
+        links = ", ".join(f"[{f.diagram.stem}{ext}]({figures_dir}/{f.diagram.stem}{ext})"
                           for ext in (".dot", ".mmd"))
         caption += f" Files: {links}."
     mermaid = render_text(f.diagram, "mermaid").rstrip("\n")

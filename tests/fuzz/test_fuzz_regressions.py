@@ -92,3 +92,33 @@ def test_thousands_of_diagnostics_read_their_file_once(tmp_path: Path, monkeypat
     assert result.output.count("error: unknown name 'nope'") == 500
     assert result.output.count("set: {n: nope}") == 500  # every excerpt is there
     assert reads == [str(tmp_path / "spec.yaml")]
+
+
+def test_a_valid_spec_with_long_names_is_drawn_and_described(tmp_path: Path) -> None:
+    """Names may be as long as one likes; 300 characters made `fsm_<name>.dot` a file name
+    no file system takes, and `diagram` and `docs` of a valid spec failed (exit 1)."""
+    from typer.testing import CliRunner
+
+    from redcube.cli.main import app
+    from redcube.export.diagrams import MAX_STEM
+
+    long = "c" + "x" * 299
+    spec = SPEC.replace("plant: {model: scripted, scenario: loop.yaml}\n", "").replace(
+        " c:", f" {long}:"
+    )
+    spec += "          Other: {initial: false, terminal: true}\n".replace("Other", "O" * 200)
+    (tmp_path / "spec.yaml").write_text(spec.replace("initial: true", "initial: not false"))
+    runner = CliRunner()
+    drawn = runner.invoke(
+        app, ["diagram", str(tmp_path / "spec.yaml"), "--out", str(tmp_path / "d")]
+    )
+    assert drawn.exit_code == 0, drawn.output
+    files = sorted(p.name for p in (tmp_path / "d").iterdir())
+    assert len(files) == 2 and all(len(Path(f).stem) <= MAX_STEM for f in files), files
+    described = runner.invoke(
+        app, ["docs", str(tmp_path / "spec.yaml"), "-o", str(tmp_path / "x.md")]
+    )
+    assert described.exit_code == 0, described.output
+    text = (tmp_path / "x.md").read_text()
+    fsm = next(f for f in files if f.startswith("fsm_"))
+    assert f"x_figures/{fsm}" in text and (tmp_path / "x_figures" / fsm).is_file()
