@@ -26,6 +26,8 @@ BLOCK = re.compile(r"```sh\n(.*?)```", re.S)
 def documented_commands() -> list[tuple[str, str]]:
     out = []
     for doc in DOCS:
+        if doc.name == "campaigns.md":  # tests/campaign/test_campaigns_doc.py runs them (with Ray)
+            continue
         for block in BLOCK.findall(doc.read_text(encoding="utf-8")):
             for line in block.splitlines():
                 line = line.strip()

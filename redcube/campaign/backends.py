@@ -345,7 +345,12 @@ class RayBackend:
             "logging_level": logging.ERROR,
         }
         if self.address is None:
-            options |= {"num_cpus": self.jobs, "object_store_memory": RAY_OBJECT_STORE}
+            # "local": a new instance of our own, even when a cluster runs on this machine
+            options |= {
+                "address": "local",
+                "num_cpus": self.jobs,
+                "object_store_memory": RAY_OBJECT_STORE,
+            }
         else:
             reachable(self.address)
             options["address"] = self.address

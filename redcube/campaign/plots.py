@@ -200,6 +200,7 @@ def grasp_error(gs: Sequence[Group], folder: Path, many: bool) -> list[Path]:
         ax.axvline(med, color=colour, linestyle="--", linewidth=1)
     ax.set_xlabel("grasp error: gripper centre to cube centre when the fingers closed (mm)")
     ax.set_ylabel("red cubes grasped")
+    ax.yaxis.set_major_locator(_integers())
     ax.set_title("Grasp error (dashed: the median)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
@@ -301,6 +302,12 @@ def compute_p99(gs: Sequence[Group], folder: Path) -> list[Path]:
     ax.grid(axis="y", which="major", alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
     return _save(fig, folder, "compute_p99")
+
+
+def _integers():
+    from matplotlib.ticker import MaxNLocator
+
+    return MaxNLocator(integer=True)
 
 
 def _plain():

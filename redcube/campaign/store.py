@@ -27,6 +27,7 @@ from typing import Any
 from redcube.errors import Diagnostic, Location, SpecError
 
 CAMPAIGN = "campaign.json"
+FILE_MODE = 0o644
 LOCK = ".lock"
 
 
@@ -36,6 +37,7 @@ def write_atomic(path: Path, content: str | bytes) -> None:
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     data = content.encode("utf-8") if isinstance(content, str) else content
     try:
+        os.fchmod(fd, FILE_MODE)  # mkstemp makes files only their owner can read
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()

@@ -187,9 +187,15 @@ def _backend(
         except CampaignError as exc:
             raise fail(str(exc)) from None
         return RayBackend(address=address, jobs=jobs, job_timeout=timeout)
-    return LocalBackend(
-        workers=jobs or os.cpu_count() or 1, job_timeout=timeout, log_dir=store.logs
-    )
+    return LocalBackend(workers=jobs or cores(), job_timeout=timeout, log_dir=store.logs)
+
+
+def cores() -> int:
+    """The cores this process may run on (its affinity, where the system tells it)."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except AttributeError:  # not on every system
+        return os.cpu_count() or 1
 
 
 def _where(backend: Backend) -> str:
