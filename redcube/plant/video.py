@@ -1,4 +1,5 @@
-"""`--video`: an MP4 of the camera image beside a side view of the cell, per camera frame."""
+"""`--video`: an MP4 of the camera image beside a side view of the cell, per camera frame,
+with the time, the behaviours, the score and the receptor's reports (overlay.py)."""
 
 from __future__ import annotations
 
@@ -7,38 +8,33 @@ from typing import Any
 
 import numpy as np
 
+from redcube.plant.overlay import Overlay
+
 SIDE_W, SIDE_H = 480, 360
-"""Each half of a frame is scaled to this size."""
+"""The side view's size; the camera's panel is as tall (redcube/plant/overlay.py)."""
 
 
 class VideoWriter:
     """Writes one video frame for every camera frame (25 per second of simulated time)."""
 
-    def __init__(self, path: Path, cell: Any, fps: int = 25) -> None:
+    def __init__(self, path: Path, cell: Any, fps: int = 25, camera: str = "R1") -> None:
         import imageio.v2 as imageio
 
         self.cell = cell
         self.writer = imageio.get_writer(
             str(path), fps=fps, codec="libx264", quality=6, macro_block_size=8
         )
-        self.last = np.zeros((SIDE_H, SIDE_W, 3), dtype=np.uint8)
+        self.overlay = Overlay(cell, (SIDE_W, SIDE_H), camera)
+
+    def watch(self, view: Any, reports: Any) -> None:
+        """Show each subsystem's behaviour and these receptor reports (overlay.py)."""
+        self.overlay.watch(view, reports)
 
     def frame(self, image: np.ndarray | None) -> None:
-        import cv2
-
-        if image is not None:
-            self.last = cv2.resize(image, (SIDE_W, SIDE_H), interpolation=cv2.INTER_AREA)
+        """One frame: `image` is the camera's (None: the frame was lost)."""
         side = self.cell.render_side_view(SIDE_W, SIDE_H)
-        frame = np.concatenate([self.last, side], axis=1)
-        label = f"t = {self.cell.time_s:6.2f} s"
-        for color, thickness in (
-            ((255, 255, 255), 3),
-            ((0, 0, 0), 1),
-        ):  # outlined: readable on any background
-            cv2.putText(
-                frame, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6, color, thickness, cv2.LINE_AA
-            )
-        self.writer.append_data(frame)
+        panel = self.overlay.camera_panel(image)
+        self.writer.append_data(self.overlay.compose(panel, side, self.cell.time_s))
 
     def close(self) -> None:
         self.writer.close()

@@ -32,6 +32,7 @@ from redcube.plants.base import (
     effector,
     receptor,
 )
+from redcube.runtime.observe import RunView, camera_reports
 
 ARM_PARAMS = {"gear_ratios": "motor turns per joint turn, one per joint"}
 CAMERA_PARAMS = {
@@ -115,7 +116,10 @@ class ConveyorCellPlant(Plant):
         if request.video is not None:
             from redcube.plant.video import VideoWriter
 
-            self.video = VideoWriter(request.video, self.cell)
+            self.video = VideoWriter(request.video, self.cell, camera=self.camera or "R1")
+        self._frame: tuple[np.ndarray | None] | None = None
+        """The camera frame of this tick, drawn into the video once the tick's steps are
+        done (so it shows what the agent made of it, and costs no step its time)."""
         self._closed = False
 
     @property
@@ -128,7 +132,7 @@ class ConveyorCellPlant(Plant):
         if device == self.camera:
             image = self.cell.read_camera()
             if self.video is not None:
-                self.video.frame(image)
+                self._frame = (image,)
             return None if image is None else {"image": image}
         return None
 
@@ -136,7 +140,17 @@ class ConveyorCellPlant(Plant):
         if device == self.arm:
             self.cell.apply_effector(np.asarray(values["m_dp"], dtype=float), float(values["w_e"]))
 
+    def observe(self, view: RunView) -> None:
+        """The video shows each subsystem's behaviour and what the camera's receptor
+        reported (redcube/plant/overlay.py)."""
+        if self.video is not None and self.camera is not None:
+            subsystems = [view.subsystem(s) for s in view.subsystems]
+            self.video.watch(view, camera_reports(subsystems, [self.camera]))
+
     def advance(self, ms: int) -> None:
+        if self._frame is not None:
+            self.video.frame(self._frame[0])  # type: ignore[union-attr]
+            self._frame = None
         for _ in range(ms):
             self.cell.step()
 

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
+from redcube.spec import ir
+
 
 @dataclass(frozen=True)
 class Written:
@@ -45,6 +47,10 @@ class RunView:
     def subsystems(self) -> list[str]:
         """The subsystems, in name order."""
         return list(self._runners)
+
+    def subsystem(self, sub: str) -> ir.Subsystem:
+        """The subsystem as the spec declares it (behaviours, memory, buffers)."""
+        return self._runners[sub].sub
 
     def behaviour(self, sub: str) -> str | None:
         """The behaviour of the subsystem's latest step (None before its first)."""
@@ -77,6 +83,44 @@ class RunView:
             self._stepped_at[runner.name] = t_ms
             for buffer, values in result.writes.items():
                 self._written[(runner.name, buffer)] = Written(t_ms, values)
+
+
+@dataclass(frozen=True)
+class CameraReport:
+    """Where a receptor reading a camera says what it saw: a pose in the camera frame,
+    `buffer.pose` (named `T_C…` by the spec's monogram convention: the pose of something
+    in frame C, e.g. r1_1's `T_CG_c`), with its width `buffer.width` when the buffer has a
+    float field `w` or `width`."""
+
+    sub: str
+    buffer: str
+    pose: str
+    width: str | None
+    device: str
+
+
+def camera_reports(
+    subsystems: Iterable[ir.Subsystem], cameras: Iterable[str]
+) -> list[CameraReport]:
+    """The camera-frame poses written by the subsystems that read one of `cameras`."""
+    cameras = set(cameras)
+    out = []
+    for sub in sorted(subsystems, key=lambda s: s.name):
+        devices = [
+            b.peer for b in sub.inputs.values() if b.peer_buffer is None and b.peer in cameras
+        ]
+        if not devices:
+            continue
+        for buffer in sub.outputs.values():
+            fields = buffer.fields
+            width = next(
+                (n for n in ("w", "width") if n in fields and fields[n].vtype.kind == "float"),
+                None,
+            )
+            for name, f in fields.items():
+                if f.vtype.kind == "pose" and name.startswith("T_C"):
+                    out.append(CameraReport(sub.name, buffer.name, name, width, devices[0]))
+    return out
 
 
 class Observer:

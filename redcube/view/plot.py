@@ -19,23 +19,10 @@ from typing import Any
 import numpy as np
 
 from redcube.runtime.trace import TraceSummary
+from redcube.view.palette import BEHAVIOUR_COLOURS
 from redcube.view.series import Panel, Series
 
 FORMATS = ("png", "svg", "pdf")
-BEHAVIOUR_COLOURS = (
-    "#d9d9d9",
-    "#fdb462",
-    "#80b1d3",
-    "#b3de69",
-    "#fb8072",
-    "#bebada",
-    "#8dd3c7",
-    "#fccde5",
-    "#ffed6f",
-    "#bc80bd",
-)
-"""A subsystem's behaviours in the order the spec declares them; the first (most often the
-one that waits) is grey."""
 LINE_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
 WIDTH_IN, PANEL_IN, BAND_IN = 11.0, 1.9, 0.42
 LABEL_EM = 0.0065

@@ -23,7 +23,7 @@ Needs the optional `rerun` extra (`pip install 'redcube[rerun]'`): rerun-sdk 0.4
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -31,11 +31,11 @@ import numpy as np
 
 from redcube.errors import Diagnostic, Location, SpecError
 from redcube.plants.base import Body, Plant
-from redcube.runtime.observe import Observer, RunView
+from redcube.runtime.observe import Observer, RunView, camera_reports
 from redcube.runtime.trace import trace_layout
 from redcube.runtime.values import to_json
 from redcube.spec import ir
-from redcube.view.plot import BEHAVIOUR_COLOURS
+from redcube.view.palette import behaviour_rgb
 from redcube.view.series import (
     FieldRef,
     check_refs,
@@ -102,7 +102,7 @@ class RerunRecorder(Observer):
         self.declared = declared_fields(header)
         self.fields = [(ref, source_of(ref, header), self._kind(ref)) for ref in fields]
         self.cameras = _camera_devices(system)
-        self.reports = _detections(system, self.cameras)
+        self.reports = camera_reports(system.subsystems(), self.cameras)
         self.rec: Any = None
         self.last_behaviour: dict[str, str] = {}
         self.last_state: dict[str, str] = {}
@@ -165,9 +165,9 @@ class RerunRecorder(Observer):
                     f"{self.camera_entity[device]}/image",
                     rr.Image(image, color_model="RGB").compress(jpeg_quality=JPEG_QUALITY),
                 )
-        for sub, buffer, field, width, device in self.reports:
-            if view.stepped(sub):
-                self._report(view, sub, buffer, field, width, device)
+        for r in self.reports:
+            if view.stepped(r.sub):
+                self._report(view, r.sub, r.buffer, r.pose, r.width, r.device)
         if view.t_ms % BODIES_EVERY_MS == 0:
             self._bodies()
             text = self.plant.progress_text() if self.plant is not None else ""
@@ -328,11 +328,7 @@ class RerunRecorder(Observer):
 
 
 def _colours(n: int) -> list[list[int]]:
-    out = []
-    for i in range(n):
-        h = BEHAVIOUR_COLOURS[i % len(BEHAVIOUR_COLOURS)].lstrip("#")
-        out.append([int(h[j : j + 2], 16) for j in (0, 2, 4)])
-    return out
+    return [list(behaviour_rgb(i)) for i in range(n)]
 
 
 def _field_path(ref: FieldRef) -> str:
@@ -375,30 +371,6 @@ def _camera_devices(system: ir.System) -> dict[str, str]:
         for name, d in system.devices.items()
         if any(f.vtype.kind == "image" for f in d.outputs.values())
     }
-
-
-def _detections(
-    system: ir.System, cameras: Mapping[str, str]
-) -> list[tuple[str, str, str, str | None, str]]:
-    """(subsystem, output buffer, pose field, width field or None, camera device): the
-    camera-frame poses (named T_C…) written by the receptors that read a camera."""
-    out = []
-    for sub in sorted(system.subsystems(), key=lambda s: s.name):
-        devices = [
-            b.peer for b in sub.inputs.values() if b.peer_buffer is None and b.peer in cameras
-        ]
-        if not devices:
-            continue
-        for buffer in sub.outputs.values():
-            fields = buffer.fields
-            width = next(
-                (n for n in ("w", "width") if n in fields and fields[n].vtype.kind == "float"),
-                None,
-            )
-            for name, f in fields.items():
-                if f.vtype.kind == "pose" and name.startswith("T_C"):
-                    out.append((sub.name, buffer.name, name, width, devices[0]))
-    return out
 
 
 def _square(xyz: np.ndarray, quat: np.ndarray, side: float) -> np.ndarray:

@@ -130,4 +130,5 @@ def test_video_has_one_frame_per_camera_frame(tmp_path):
     reader = imageio.get_reader(str(video))
     frames = sum(1 for _ in reader)
     assert frames == 25
-    assert reader.get_meta_data()["size"] == (960, 360)
+    width, height = reader.get_meta_data()["size"]  # status bar over camera | side view
+    assert height == 56 + 360 and width % 16 == 0 and 480 + 200 < width < 480 + 480
