@@ -66,7 +66,15 @@ class Arm:
         self.w_cmd = MAX_OPENING_M
         self.w_ref = MAX_OPENING_M
         self._pending = np.zeros(6)
+        self._max_step = self.max_speed * dt
+        self._servoed = [*self.joints, *self.fingers]
+        self._forces = (*self.effort.tolist(), cfg.finger_force_n, cfg.finger_force_n)
+        self._kp = (cfg.position_gain,) * 8
+        self._kd = (cfg.velocity_gain,) * 8
+        self._sent: tuple[float, ...] = ()
+        self._sent_velocities: tuple[float, ...] = ()
         self._reset_state()
+        self._set_speed_limits()
         self._couple_fingers()
         for j in self.fingers:
             p.changeDynamics(
@@ -83,7 +91,14 @@ class Arm:
         """Mirror the fingers: both joint axes point outwards, so the gear ratio is -1."""
         left, right = self.fingers
         self.gear_constraint = p.createConstraint(
-            self.body, left, self.body, right, p.JOINT_GEAR, (1, 0, 0), (0, 0, 0), (0, 0, 0),
+            self.body,
+            left,
+            self.body,
+            right,
+            p.JOINT_GEAR,
+            (1, 0, 0),
+            (0, 0, 0),
+            (0, 0, 0),
             physicsClientId=self.client,
         )
         p.changeConstraint(
@@ -103,37 +118,50 @@ class Arm:
         self.w_cmd = float(min(max(w_e, 0.0), MAX_OPENING_M))
 
     def actuate(self) -> None:
-        """Apply the queued command and set the servo targets for the coming step."""
+        """Apply the queued command and set the servo targets for the coming step: one call
+        for all eight joints, and none when the targets are those already set."""
         self.q_cmd = np.clip(self.q_cmd + self._pending / self.gear, self.lower, self.upper)
         self._pending[:] = 0.0
-        step = np.clip(self.q_cmd - self.q_ref, -self.max_speed * self.dt, self.max_speed * self.dt)
+        step = np.clip(self.q_cmd - self.q_ref, -self._max_step, self._max_step)
         self.q_ref = self.q_ref + step
-        velocity = step / self.dt
-        for i, joint in enumerate(self.joints):
+        w_step = 2 * self.cfg.finger_speed_mps * self.dt
+        self.w_ref += min(max(self.w_cmd - self.w_ref, -w_step), w_step)
+        targets = (*self.q_ref.tolist(), self.w_ref / 2, self.w_ref / 2)
+        velocities = (*(step / self.dt).tolist(), 0.0, 0.0)
+        if targets == self._sent and velocities == self._sent_velocities:
+            return  # PyBullet's motors keep their targets from step to step
+        p.setJointMotorControlArray(
+            self.body,
+            self._servoed,
+            p.POSITION_CONTROL,
+            targetPositions=targets,
+            targetVelocities=velocities,
+            forces=self._forces,
+            positionGains=self._kp,
+            velocityGains=self._kd,
+            physicsClientId=self.client,
+        )
+        self._sent, self._sent_velocities = targets, velocities
+
+    def _set_speed_limits(self) -> None:
+        """Give each arm joint's motor its speed limit, once: PyBullet keeps a motor's
+        velocity clamp (`maxVelocity`) until it is set again, and the array call that
+        servoes every step cannot set it."""
+        for joint, q, effort, limit in zip(
+            self.joints, self.q_ref, self.effort, self.max_speed, strict=True
+        ):
             p.setJointMotorControl2(
                 self.body,
                 joint,
                 p.POSITION_CONTROL,
-                targetPosition=float(self.q_ref[i]),
-                targetVelocity=float(velocity[i]),
-                force=float(self.effort[i]),
+                targetPosition=float(q),
+                targetVelocity=0.0,
+                force=float(effort),
                 positionGain=self.cfg.position_gain,
                 velocityGain=self.cfg.velocity_gain,
-                maxVelocity=float(self.max_speed[i]),
+                maxVelocity=float(limit),
                 physicsClientId=self.client,
             )
-        w_step = 2 * self.cfg.finger_speed_mps * self.dt
-        self.w_ref += min(max(self.w_cmd - self.w_ref, -w_step), w_step)
-        p.setJointMotorControlArray(
-            self.body,
-            self.fingers,
-            p.POSITION_CONTROL,
-            targetPositions=[self.w_ref / 2] * 2,
-            forces=[self.cfg.finger_force_n] * 2,
-            positionGains=[self.cfg.position_gain] * 2,
-            velocityGains=[self.cfg.velocity_gain] * 2,
-            physicsClientId=self.client,
-        )
 
     def joint_positions(self) -> np.ndarray:
         """Measured joint angles (rad), in the configured joint order."""
@@ -146,8 +174,10 @@ class Arm:
         return float(states[0][0] + states[1][0])
 
     def read(self) -> dict[str, np.ndarray | float]:
-        """The real effector's output: motor positions m_c and opening w_c."""
-        return {"m_c": self.joint_positions() * self.gear, "w_c": self.opening()}
+        """The real effector's output: motor positions m_c and opening w_c (one query)."""
+        states = p.getJointStates(self.body, self._servoed, physicsClientId=self.client)
+        m_c = np.array([s[0] for s in states[:6]]) * self.gear
+        return {"m_c": m_c, "w_c": float(states[6][0] + states[7][0])}
 
     def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Ground-truth TCP position and 3x3 rotation in world frame 0."""

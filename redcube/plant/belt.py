@@ -1,12 +1,24 @@
-"""The conveyor: a speed schedule drawn from the scenario, and a ring of moving slats.
+"""The conveyor: a speed schedule drawn from the scenario, what carries the cubes, and the
+slats the camera sees.
 
-Why slats: setting a cube's velocity each step while friction acts makes it run slow
-(about mu·g·dt lost per step), and zeroing its friction loses the grip. A ring of mass-0
-slats, each given the belt velocity and moved back to the start when it passes the end,
-carries whatever sits on it at exactly the belt speed through ordinary friction (the
-measured cube speed error is in docs/plant.md). PyBullet integrates the position of a
-mass-0 body that has a velocity, so a slat only needs a new velocity when the speed
-changes, and a new position when it wraps around.
+What carries the cubes (`belt.carrier`). Setting a cube's velocity each step while friction
+acts makes it run slow (about mu·g·dt lost per step), and zeroing its friction loses the
+grip: the belt must carry the cubes through ordinary friction, as a real one does.
+- `box` (the default): one mass-0 collision box the size of the belt, given the belt's
+  velocity and put back in place after every step. The contact solver sees a surface moving
+  at the belt's speed; PyBullet's integration of the box's position is undone each step
+  (putting it back also zeroes its velocity, so the velocity is given again). One body and
+  two or three PyBullet calls a step, whatever the speed profile.
+- `slats`: a ring of mass-0 slats, each given the belt velocity and moved back to the start
+  when it passes the end (PyBullet integrates their positions). Every speed change costs a
+  call per slat, and a cube rests on one or two slats (one or two contact manifolds).
+Both carry a cube at the belt's speed within a few µm/s (figures in docs/plant.md).
+
+What the camera sees is the slats either way: a ring of boxes of two shades moving at the
+belt's speed. With the box carrier they are drawn only (no collision shape), and placed
+where the ring is (`sync_slats`) just before anything draws them. Their layout is a
+function of `travel` alone, which is what lets the camera composite the belt's image
+(redcube/plant/compositing.py).
 """
 
 from __future__ import annotations
@@ -22,6 +34,13 @@ from redcube.plant.scenario import SpeedProfile
 
 SLAT_COLORS = ((0.20, 0.21, 0.23, 1.0), (0.25, 0.26, 0.28, 1.0))
 """Two dark shades, alternating, so the belt's motion shows in a video."""
+SLAT_PHASE_M = 2.3e-5
+"""Where the ring starts: slat i's centre is (i + 1/2) pitches plus this from the belt's
+start, at zero travel. With 0, the default camera has a slat edge exactly on its centre row
+at every pitch of travel, and the composited camera must render such frames whole (see
+compositing.py): at a constant 0.05 m/s, one frame in 25. With this phase, the shipped
+constant speeds and 0.06 and 0.08 m/s put no edge within its tie distance of a row of the
+default camera at 640×480 or 320×240 in any frame (1 000 frames checked; 24 with 0)."""
 
 
 class BeltSpeed:
@@ -91,9 +110,13 @@ def _reflect(value: float, lo: float, hi: float) -> float:
 
 
 class Belt:
-    """The slat ring in one physics client; `travel` is the distance the belt has moved."""
+    """The belt in one physics client; `travel` is the distance it has moved (m).
 
-    def __init__(self, client: int, cfg: BeltConfig) -> None:
+    `bodies` are the bodies that carry cubes (for contact tests); `slats` are the bodies
+    the camera sees, in ring order (slat i has shade `SLAT_COLORS[i % 2]`).
+    """
+
+    def __init__(self, client: int, cfg: BeltConfig, follow_slats: bool = False) -> None:
         self.client = client
         self.cfg = cfg
         self.count = max(2, round(cfg.length / cfg.slat_pitch))
@@ -105,41 +128,89 @@ class Belt:
         self._sx, self._sy = float(self.start[0]), float(self.start[1])
         self._dx, self._dy = float(self.direction[0]), float(self.direction[1])
         self._quat = p.getQuaternionFromEuler((0.0, 0.0, yaw))
-        self._offsets = (np.arange(self.count) + 0.5) * self.pitch
+        self._offsets = (np.arange(self.count) + 0.5) * self.pitch + SLAT_PHASE_M
         self._u = self._offsets.copy()
+        self._synced_travel: float | None = 0.0
         self.travel = 0.0
         self.speed = 0.0
-        self.slats = [self._make_slat(i) for i in range(self.count)]
-        self.slat_set = frozenset(self.slats)
+        self.carrier = cfg.carrier
+        self.follow_slats = follow_slats
+        """Place the drawn slats after every step (a GUI window shows the belt moving)."""
+        physical = cfg.carrier == "slats"
+        self.slats = [self._make_slat(i, physical) for i in range(self.count)]
+        if physical:
+            self.bodies = frozenset(self.slats)
+        else:
+            self.box = self._make_box()
+            self._box_place = [float(v) for v in np.array(cfg.pose.xyz) - [0, 0, self._half_t]]
+            self.bodies = frozenset((self.box,))
 
-    def _make_slat(self, i: int) -> int:
-        half = (self.pitch / 2, self.cfg.width / 2, self.cfg.slat_thickness / 2)
-        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+    @property
+    def _half_t(self) -> float:
+        return self.cfg.slat_thickness / 2
+
+    @property
+    def slat_set(self) -> frozenset[int]:
+        """The bodies that carry cubes (kept for callers of the slat ring's name)."""
+        return self.bodies
+
+    def _make_slat(self, i: int, physical: bool) -> int:
+        half = (self.pitch / 2, self.cfg.width / 2, self._half_t)
+        col = (
+            p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+            if physical
+            else -1
+        )
         vis = p.createVisualShape(
             p.GEOM_BOX, halfExtents=half, rgbaColor=SLAT_COLORS[i % 2], physicsClientId=self.client
         )
         body = p.createMultiBody(
             0.0, col, vis, self._slat_position(self._u[i]), self._quat, physicsClientId=self.client
         )
+        if physical:
+            p.changeDynamics(
+                body, -1, lateralFriction=self.cfg.friction, physicsClientId=self.client
+            )
+        return body
+
+    def _make_box(self) -> int:
+        half = (self.cfg.length / 2, self.cfg.width / 2, self._half_t)
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+        centre = np.array(self.cfg.pose.xyz) - [0.0, 0.0, self._half_t]
+        body = p.createMultiBody(
+            0.0, col, -1, centre.tolist(), self._quat, physicsClientId=self.client
+        )
         p.changeDynamics(body, -1, lateralFriction=self.cfg.friction, physicsClientId=self.client)
+        # PyBullet draws a body without a visual shape by its collision shape: not this one
+        p.changeVisualShape(body, -1, rgbaColor=(1.0, 1.0, 1.0, 0.0), physicsClientId=self.client)
         return body
 
     def _slat_position(self, u: float) -> list[float]:
         centre = self.start + self.direction * u
-        return [float(centre[0]), float(centre[1]), self.top - self.cfg.slat_thickness / 2]
+        return [float(centre[0]), float(centre[1]), self.top - self._half_t]
 
     def set_speed(self, speed: float) -> None:
-        """Give every slat the belt velocity (only when it changed: slats keep it)."""
+        """Give the carrier the belt velocity (only when it changed: bodies keep it)."""
         if speed == self.speed:
             return
         self.speed = speed
         vel = (self.direction * speed).tolist()
-        for body in self.slats:
+        for body in self.bodies:
             p.resetBaseVelocity(body, vel, (0.0, 0.0, 0.0), physicsClientId=self.client)
 
     def advance(self, dt: float) -> None:
-        """Account for one step of travel; move slats that passed the end back to the start."""
+        """Account for one step of travel: put the box back, or move slats that passed the
+        end back to the start."""
         self.travel += self.speed * dt
+        if self.carrier == "box":  # putting the box back also stops it: give it its speed
+            p.resetBasePositionAndOrientation(
+                self.box, self._box_place, self._quat, physicsClientId=self.client
+            )
+            vel = (self.direction * self.speed).tolist()
+            p.resetBaseVelocity(self.box, vel, (0.0, 0.0, 0.0), physicsClientId=self.client)
+            if self.follow_slats:
+                self.sync_slats()
+            return
         u = (self._offsets + self.travel) % self.cfg.length
         wrapped = np.nonzero(u < self._u)[0]
         self._u = u
@@ -149,6 +220,24 @@ class Belt:
             )
             vel = (self.direction * self.speed).tolist()
             p.resetBaseVelocity(self.slats[i], vel, (0.0, 0.0, 0.0), physicsClientId=self.client)
+
+    def slat_offsets(self) -> np.ndarray:
+        """Each slat's centre as distance from the belt's start (m), in ring order: where the
+        slats are now (the physical ones) or are drawn (see `sync_slats`)."""
+        if self.carrier == "slats":
+            return self._u
+        return (self._offsets + self.travel) % self.cfg.length
+
+    def sync_slats(self) -> None:
+        """Place the drawn slats where the ring is now (the box carrier only: physical slats
+        are always in place). Cheap when nothing moved since the last call."""
+        if self.carrier == "slats" or self._synced_travel == self.travel:
+            return
+        for body, u in zip(self.slats, self.slat_offsets(), strict=True):
+            p.resetBasePositionAndOrientation(
+                body, self._slat_position(u), self._quat, physicsClientId=self.client
+            )
+        self._synced_travel = self.travel
 
     def along(self, xyz: Sequence[float]) -> float:
         """Distance of a point from the belt's start, measured along the direction of travel."""

@@ -1,8 +1,12 @@
 """The real receptor R1: a pinhole RGB camera, plus a side view for videos.
 
-Frames are rendered with PyBullet's CPU TinyRenderer without shadows or segmentation
-masks: only primitive shapes are in view and there is no floor plane, so a 640×480 frame
-costs tens of milliseconds (figures in docs/plant.md). The agent gets pixels only.
+Frames are PyBullet's CPU TinyRenderer's, without shadows or segmentation masks: only
+primitive shapes are in view and there is no floor plane. By default they are composited
+(`camera.render: composited`, redcube/plant/compositing.py): the belt's picture is put
+together from pictures rendered once, and only the arm, the gripper and the cubes are
+rendered, in windows around them; the pixels are the full render's (`camera.render:
+full`), at a few per cent of the cost (figures in docs/plant.md). The agent gets pixels
+only; noise and dropout are applied to the frame, whichever way it was rendered.
 
 The camera frame follows OpenCV: x right, y down, z forward, pixel (u, v) centred at
 integer coordinates. The intrinsic matrix is the one the renderer actually produces:
@@ -16,15 +20,18 @@ points (tests/plant/test_camera.py): with this K the error is below 0.1 px.
 from __future__ import annotations
 
 import math
+import warnings
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pybullet as p
 
-from redcube.plant.config import CameraConfig
+from redcube.plant.config import CameraConfig, ContainerConfig
+from redcube.plant.rendering import LIGHT_DIRECTION, Projection, render
 from redcube.plant.scenario import CameraFaults
 
-LIGHT_DIRECTION = (0.3, 0.5, 1.0)
-"""Fixed light so that renders do not depend on the renderer's defaults."""
+__all__ = ["LIGHT_DIRECTION", "Camera", "render", "side_projection", "side_view"]
 
 
 def _gl_view(eye: np.ndarray, rot: np.ndarray) -> list[float]:
@@ -35,7 +42,11 @@ def _gl_view(eye: np.ndarray, rot: np.ndarray) -> list[float]:
 
 
 class Camera:
-    """The cell's camera in one physics client; noise and dropout from its own generator."""
+    """The cell's camera in one physics client; noise and dropout from its own generator.
+
+    It renders in full until `composite` is called, and then composites every frame it
+    can (`render_mode`); `stats()` says how many frames were rendered in full and why.
+    """
 
     def __init__(
         self, client: int, cfg: CameraConfig, faults: CameraFaults, rng: np.random.Generator
@@ -52,6 +63,37 @@ class Camera:
                 cfg.fov_deg, cfg.width / cfg.height, cfg.near, cfg.far, physicsClientId=client
             )
         )
+        self.projection = Projection(cfg.width, cfg.height, self._view, self._proj)
+        self.render_mode = "full"
+        self.why_full: str | None = None
+        """Why a camera asked to composite renders in full, if it does."""
+        self._compositor: Any = None
+        self.before_full: Callable[[], None] | None = None
+        """Called before a whole frame is rendered (the cell places the drawn slats)."""
+        self.frames = 0
+
+    def composite(
+        self, belt: Any, container: ContainerConfig, background: list[int], gui: bool = False
+    ) -> None:
+        """Composite frames from now on (see redcube/plant/compositing.py), if the pose
+        allows it; otherwise keep rendering in full and say why, once."""
+        from redcube.plant.compositing import Compositor, compositing_problem
+
+        problem = (
+            "a GUI window is open (the belt would blink in it while windows are drawn)"
+            if gui
+            else compositing_problem(belt.cfg, self.projection)
+        )
+        if problem is not None:
+            self.why_full = problem
+            warnings.warn(
+                f"camera.render is 'composited' but {problem}: every frame is rendered in full",
+                RuntimeWarning,
+                stacklevel=3,
+            )
+            return
+        self._compositor = Compositor(self.client, self.projection, belt, container, background)
+        self.render_mode = "composited"
 
     def intrinsics(self) -> np.ndarray:
         """The 3x3 pinhole matrix K (pixels)."""
@@ -68,38 +110,56 @@ class Camera:
         """Camera position and rotation (columns: x right, y down, z forward) in frame 0."""
         return self.position.copy(), self.rotation.copy()
 
+    def frame(self) -> np.ndarray:
+        """The scene as the camera sees it now, before noise: (H, W, 3) uint8 RGB."""
+        self.frames += 1
+        if self._compositor is not None:
+            return self._compositor.frame()
+        return self.full_frame()
+
+    def full_frame(self) -> np.ndarray:
+        """The scene rendered whole, the reference the composited frames equal."""
+        if self.before_full is not None:
+            self.before_full()
+        return render(self.client, self.cfg.width, self.cfg.height, self._view, self._proj)
+
     def read(self) -> np.ndarray | None:
         """A frame as the agent gets it: (H, W, 3) uint8 RGB, or None when it is lost."""
         if self.faults.dropout > 0.0 and self.rng.random() < self.faults.dropout:
             return None
-        image = render(self.client, self.cfg.width, self.cfg.height, self._view, self._proj)
+        image = self.frame()
         if self.faults.noise_std > 0.0:
             noisy = image + self.rng.normal(0.0, self.faults.noise_std, image.shape)
             image = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
         return image
 
-
-def render(
-    client: int, width: int, height: int, view: list[float], proj: list[float]
-) -> np.ndarray:
-    """Render RGB with the CPU renderer, no shadows, no segmentation mask."""
-    _, _, rgba, _, _ = p.getCameraImage(
-        width,
-        height,
-        viewMatrix=view,
-        projectionMatrix=proj,
-        renderer=p.ER_TINY_RENDERER,
-        shadow=0,
-        lightDirection=LIGHT_DIRECTION,
-        flags=p.ER_NO_SEGMENTATION_MASK,
-        physicsClientId=client,
-    )
-    return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
+    def stats(self) -> dict[str, Any]:
+        """How the frames were rendered: mode, frames, those rendered in full, and why."""
+        comp = self._compositor
+        full = self.frames if comp is None else comp.full_frames
+        return {
+            "render": self.render_mode,
+            "frames": self.frames,
+            "full_frames": full,
+            "why_full": self.why_full,
+        }
 
 
-def side_view(client: int, width: int, height: int, look_at: np.ndarray) -> np.ndarray:
-    """A three-quarter view of the whole cell from beyond the belt's downstream end."""
-    eye = look_at + np.array([0.9, 1.4, 0.6])
+SIDE_LOOK_AT = (0.0, 0.15, 0.15)
+SIDE_EYE_OFFSET = (0.9, 1.4, 0.6)
+
+
+def side_projection(width: int, height: int) -> Projection:
+    """The side view's camera: a three-quarter view of the whole cell from beyond the belt's
+    downstream end, 40 degrees of vertical field of view."""
+    look_at = np.array(SIDE_LOOK_AT)
+    eye = look_at + np.array(SIDE_EYE_OFFSET)
     view = list(p.computeViewMatrix(eye.tolist(), look_at.tolist(), (0.0, 0.0, 1.0)))
     proj = list(p.computeProjectionMatrixFOV(40.0, width / height, 0.05, 5.0))
-    return render(client, width, height, view, proj)
+    return Projection(width, height, view, proj)
+
+
+def side_view(client: int, width: int, height: int) -> np.ndarray:
+    """The side view rendered whole (the floor must be made visible for it)."""
+    m = side_projection(width, height)
+    return render(client, width, height, m.view, m.proj)

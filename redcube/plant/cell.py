@@ -19,7 +19,7 @@ import pybullet as p
 
 from redcube.plant.arm import Arm
 from redcube.plant.belt import Belt, BeltSpeed
-from redcube.plant.camera import Camera, side_view
+from redcube.plant.camera import Camera, side_projection, side_view
 from redcube.plant.config import CellConfig
 from redcube.plant.cubes import CubeDraw, CubeRecord, create_cube_body, draw_cube
 from redcube.plant.scenario import Scenario, cubes_reach_m
@@ -51,9 +51,15 @@ class ConveyorCell:
         configure(self.client, self.config.physics)
         self.floor = add_floor(self.client)
         self.container_body = add_container(self.client, self.config.container)
-        self.belt = Belt(self.client, self.config.belt)
+        self.belt = Belt(self.client, self.config.belt, follow_slats=gui)
         self.arm = Arm(self.client, self.config.arm, DT_S)
         self.camera = Camera(self.client, self.config.camera, self.scenario.camera, camera_rng)
+        self.camera.before_full = self.belt.sync_slats
+        self._background = [self.floor, self.container_body, *self.belt.bodies, *self.belt.slats]
+        """What the composited pictures hold: drawn once, hidden while windows are drawn."""
+        self._side_views: dict[tuple[int, int], Any] = {}
+        if self.config.camera.render == "composited":
+            self.camera.composite(self.belt, self.config.container, self._background, gui=gui)
         self.speed = BeltSpeed(self.scenario.belt.speed_mps, belt_rng)
         self.belt.set_speed(self.speed.value)
         container = Container(self.config.container)
@@ -183,16 +189,33 @@ class ConveyorCell:
         return self.arm.tcp_pose()
 
     def render_side_view(self, width: int, height: int) -> np.ndarray:
-        """An (H, W, 3) uint8 view of the whole cell for videos (not an agent channel)."""
-        look_at = np.array([0.0, 0.15, 0.15])
+        """An (H, W, 3) uint8 view of the whole cell for videos (not an agent channel):
+        composited like the camera's frames when the camera composites (for a person's
+        eyes, not pixel-exact: see compositing.SideView), else rendered whole."""
+        if self.camera.render_mode == "composited":
+            side = self._side_views.get((width, height))
+            if side is None:
+                from redcube.plant.compositing import SideView
+
+                side = SideView(
+                    self.client,
+                    side_projection(width, height),
+                    self.belt,
+                    self.config.container,
+                    self._background,
+                )
+                self._side_views[(width, height)] = side
+            return side.frame()
+        self.belt.sync_slats()
         show_floor(self.client, self.floor, True)
         try:
-            return side_view(self.client, width, height, look_at)
+            return side_view(self.client, width, height)
         finally:
             show_floor(self.client, self.floor, False)
 
     def summary(self) -> dict[str, Any]:
-        """Counts by target flag and outcome, plus every cube's record."""
+        """Counts by target flag and outcome, how the camera rendered its frames, and every
+        cube's record."""
         targets = [c for c in self.cubes if c.target]
         others = [c for c in self.cubes if not c.target]
         return {
@@ -205,6 +228,7 @@ class ConveyorCell:
             "targets_dropped": sum(c.outcome == "dropped" for c in targets),
             "non_targets_spawned": len(others),
             "non_targets_binned": sum(c.outcome == "binned" for c in others),
+            "camera": self.camera.stats(),
             "cubes": [c.as_dict() for c in self.cubes],
         }
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -48,8 +49,14 @@ class Pose(_Strict):
     def rotation(self) -> np.ndarray:
         """The 3x3 rotation matrix of this pose."""
         r, p, y = self.rpy
-        cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                                  math.cos(y), math.sin(y))
+        cr, sr, cp, sp, cy, sy = (
+            math.cos(r),
+            math.sin(r),
+            math.cos(p),
+            math.sin(p),
+            math.cos(y),
+            math.sin(y),
+        )
         return np.array(
             [
                 [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
@@ -103,6 +110,10 @@ class BeltConfig(_Strict):
     friction: float = Field(default=0.8, gt=0.0, le=2.0)
     spawn_margin: float = Field(default=0.04, ge=0.0, le=0.5)
     """Gap between the belt's start and the upstream face of a newly spawned cube."""
+    carrier: Literal["box", "slats"] = "box"
+    """What carries the cubes: one collision box moving at the belt's speed and put back
+    each step, the slats drawn only (`box`); or the ring of physical slats (`slats`). The
+    camera sees the same slats either way (see redcube/plant/belt.py)."""
 
     @model_validator(mode="after")
     def _check(self) -> BeltConfig:
@@ -131,6 +142,12 @@ class CameraConfig(_Strict):
     pose: Pose = Pose(xyz=(-0.25, 0.40, 0.55), rpy=(math.pi, 0.0, math.pi / 2))
     near: float = Field(default=0.05, gt=0.0)
     far: float = Field(default=2.0, gt=0.0)
+    render: Literal["composited", "full"] = "composited"
+    """How frames are rendered: `composited` (the belt's picture put together from
+    pictures rendered once, only the arm, gripper and cubes rendered each frame, in windows
+    around them: the same pixels at a few per cent of the cost) or `full` (TinyRenderer
+    draws the whole scene every frame: the reference). A pose from which the belt's picture
+    is not a function of its travel is rendered in full, with a warning."""
 
     @model_validator(mode="after")
     def _check(self) -> CameraConfig:

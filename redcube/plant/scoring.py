@@ -60,8 +60,10 @@ class Container:
         """Whether a point lies inside the box (between the walls, below their top)."""
         local = self.rotation.T @ (np.asarray(xyz) - self.origin)
         hx, hy = self.cfg.inner_size[0] / 2, self.cfg.inner_size[1] / 2
-        return abs(local[0]) <= hx and abs(local[1]) <= hy and 0.0 <= local[2] <= (
-            self.cfg.wall_height
+        return (
+            abs(local[0]) <= hx
+            and abs(local[1]) <= hy
+            and 0.0 <= local[2] <= (self.cfg.wall_height)
         )
 
 
@@ -113,9 +115,9 @@ class Scorer:
         return out
 
     def _touches_belt(self, body: int) -> bool:
-        slats = self.belt.slat_set
+        carriers = self.belt.bodies
         return any(
-            c[2] in slats for c in p.getContactPoints(bodyA=body, physicsClientId=self.client)
+            c[2] in carriers for c in p.getContactPoints(bodyA=body, physicsClientId=self.client)
         )
 
     def _holding(self, item: _Live, pos: Vec3, on_belt: bool, time_s: float) -> None:

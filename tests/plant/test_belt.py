@@ -8,21 +8,21 @@ from conftest import RED
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from redcube.plant import Scenario
+from redcube.plant import CellConfig, Scenario
 from redcube.plant.belt import BeltSpeed, _reflect
 from redcube.plant.scenario import SpeedProfile
 
 
-def _belt_run(make_cell, size: float, profile: dict, steps: int):
+def _belt_run(make_cell, size: float, profile: dict, steps: int, carrier: str = "box"):
     scenario = Scenario.model_validate(
         {
             "duration_s": 0.001,
             "belt": {"speed_mps": profile},
-            "cubes": {"sizes_m": [size], "lateral_m": [0.0, 0.0], "colors": [RED]},
+            "cubes": {"sizes_m": (size,), "lateral_m": (0.0, 0.0), "colors": (RED,)},
         }
     )
-    cell = make_cell(scenario)
-    for _ in range(200):  # let the new cube settle on the slats
+    cell = make_cell(scenario, CellConfig.model_validate({"belt": {"carrier": carrier}}))
+    for _ in range(200):  # let the new cube settle on the belt
         cell.step()
     speeds, positions = [], []
     for _ in range(steps):
@@ -32,30 +32,82 @@ def _belt_run(make_cell, size: float, profile: dict, steps: int):
     return cell, np.array(speeds), np.array(positions)
 
 
-@pytest.mark.parametrize("size", [0.03, 0.06])
-def test_cube_speed_error_below_half_a_mm_per_s_through_a_speed_change(make_cell, size) -> None:
-    profile = {"profile": "steps", "min": 0.05, "max": 0.10, "period_s": 1.5, "accel_mps2": 0.2}
-    _, speeds, positions = _belt_run(make_cell, size, profile, 4000)
-    assert np.ptp(speeds) > 0.02, "the profile should have changed speed in this window"
-    window = 10  # ms; cube speed from displacement over 10 steps
+def _speed_error(speeds: np.ndarray, positions: np.ndarray, window: int = 10) -> np.ndarray:
+    """Cube speed (from its displacement over `window` steps) minus the commanded speed."""
     moved = np.linalg.norm(np.diff(positions[::window], axis=0), axis=1) / (window * 1e-3)
     commanded = speeds[1 : 1 + window * len(moved)].reshape(-1, window).mean(axis=1)
-    assert np.abs(moved - commanded).max() < 0.5e-3
+    return moved - commanded
+
+
+@pytest.mark.parametrize("carrier", ["box", "slats"])
+@pytest.mark.parametrize("size", [0.03, 0.06])
+def test_cube_speed_error_below_0_03_mm_per_s_through_a_speed_change(
+    make_cell, size, carrier
+) -> None:
+    profile = {"profile": "steps", "min": 0.05, "max": 0.10, "period_s": 1.5, "accel_mps2": 0.2}
+    _, speeds, positions = _belt_run(make_cell, size, profile, 4000, carrier)
+    assert np.ptp(speeds) > 0.02, "the profile should have changed speed in this window"
+    assert np.abs(_speed_error(speeds, positions)).max() < 0.03e-3
     assert np.ptp(positions[:, 1]) < 0.5e-3  # no lateral drift
     assert np.ptp(positions[:, 2]) < 0.5e-3  # no rocking
 
 
-def test_slats_wrap_and_keep_the_surface_continuous(make_cell) -> None:
+class _Schedule:
+    """A belt drive that stops, starts and reverses nothing: speeds given step by step."""
+
+    def __init__(self, speeds: list[float]) -> None:
+        self.speeds = speeds
+        self.value = speeds[0]
+
+    def advance(self, dt: float) -> float:
+        self.value = self.speeds.pop(0) if self.speeds else self.value
+        return self.value
+
+
+@pytest.mark.parametrize("carrier", ["box", "slats"])
+def test_cubes_stop_and_start_with_the_belt(make_cell, carrier) -> None:
+    scenario = Scenario.model_validate(
+        {"duration_s": 0.001, "cubes": {"sizes_m": (0.04,), "colors": (RED,)}}
+    )
+    cell = make_cell(scenario, CellConfig.model_validate({"belt": {"carrier": carrier}}))
+    for _ in range(200):
+        cell.step()
+    ramp = list(np.linspace(cell.belt_speed, 0.0, 300))
+    cell.speed = _Schedule([*ramp, *[0.0] * 700, *np.linspace(0.0, 0.08, 400), *[0.08] * 600])
+    cell.belt.set_speed(cell.speed.value)
+    speeds, positions = [], []
+    for _ in range(2000):
+        speeds.append(cell.belt_speed)
+        cell.step()
+        positions.append(cell.cube_pose(0)[0])
+    speeds, positions = np.array(speeds), np.array(positions)
+    assert np.abs(_speed_error(speeds, positions)).max() < 0.03e-3
+    stopped = positions[400:1000, 0]
+    assert np.ptp(stopped) < 1e-6  # standing still while the belt stands still
+    assert positions[-1, 0] - positions[1000, 0] == pytest.approx(
+        speeds[1001:].sum() * 1e-3, abs=1e-5
+    )
+
+
+@pytest.mark.parametrize("carrier", ["box", "slats"])
+def test_slats_wrap_and_keep_the_surface_continuous(make_cell, carrier) -> None:
     import pybullet as p
 
-    cell, _, positions = _belt_run(make_cell, 0.045, {"profile": "constant", "value": 0.1}, 3000)
+    cell, _, positions = _belt_run(
+        make_cell, 0.045, {"profile": "constant", "value": 0.1}, 3000, carrier
+    )
     assert positions[-1, 0] - positions[0, 0] == pytest.approx(0.3, abs=1e-4)
     belt = cell.belt
     assert belt.travel > 2 * belt.pitch  # several slats have wrapped around
+    belt.sync_slats()  # the drawn slats of the box carrier are placed when drawn
     where = [p.getBasePositionAndOrientation(s, physicsClientId=cell.client)[0] for s in belt.slats]
-    along = np.sort([belt.along(w) for w in where])
-    assert np.allclose(np.diff(along), belt.pitch, atol=1e-6)
+    along = [belt.along(w) for w in where]
+    assert np.allclose(along, belt.slat_offsets(), atol=1e-9)  # the layout the camera uses
+    assert np.allclose(np.diff(np.sort(along)), belt.pitch, atol=1e-6)
     assert np.allclose([w[2] for w in where], belt.top - cell.config.belt.slat_thickness / 2)
+    if carrier == "box":  # the carrier stays where the belt is
+        box = p.getBasePositionAndOrientation(belt.box, physicsClientId=cell.client)[0]
+        assert np.allclose(box, np.array(cell.config.belt.pose.xyz) - [0, 0, 0.01], atol=1e-12)
 
 
 @pytest.mark.parametrize("kind", ["random_walk", "sine", "steps"])

@@ -1,0 +1,266 @@
+"""The composited camera gives the full render's pixels, and the receptor the same answers.
+
+Two cells run in lockstep from one seed, one compositing and one rendering every frame in
+full, while a scripted picker drives both: the belt changes speed, cubes of 30 and 60 mm ride
+into the view (one near the belt's edge), the arm comes over the belt, lifts a cube into the
+air and carries it away; the camera adds noise and loses frames. Frame by frame, the two
+cameras' images may differ in at most 10 pixels (on the edges of objects, where a window's
+single-precision rounding differs from the whole frame's by an ulp), and the red-cube
+receptor of the reference agent must say exactly the same thing of both whenever those
+pixels are away from red cubes. When one lies on a red cube's edge (it happens: about one
+frame in a hundred here, where the lifted cube is close to the camera and large; none in
+the 3 100 frames of two default runs), the receptor's answers may differ, by far less than
+its own error.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any
+
+import cv2
+import numpy as np
+import pybullet as p
+import pytest
+from conftest import RED
+from scripted import Servo, _go, _grip_yaw, approach, yaw_rotation
+
+from redcube.agents.a1.receptor import measure_red_cube
+from redcube.agents.a1.vision import RedRange
+from redcube.plant import CellConfig, ConveyorCell, Scenario
+from redcube.plant.compositing import TIE_PX, compositing_problem, merge_windows
+
+MAX_DIFFERING_PIXELS = 10
+
+SCENARIO = Scenario.model_validate(
+    {
+        "seed": 26,
+        "duration_s": 2.0,
+        "belt": {
+            "speed_mps": {
+                "profile": "steps",
+                "min": 0.06,
+                "max": 0.12,
+                "period_s": 0.8,
+                "accel_mps2": 0.5,
+            }
+        },
+        "cubes": {
+            "sizes_m": (0.06, 0.03),
+            "spacing_m": (0.09, 0.09),
+            "lateral_m": (-0.07, 0.07),
+            "yaw_deg": (0.0, 90.0),
+            "colors": (RED, {"name": "green", "rgb": (0.1, 0.7, 0.2)}),
+        },
+        "camera": {"noise_std": 3.0, "dropout": 0.05},
+    }
+)
+
+SECOND_POSE = {"xyz": (-0.22, 0.36, 0.60), "rpy": (math.pi - 0.2, 0.15, math.pi / 2 + 0.5)}
+"""Tilted 11 degrees and turned 29 degrees about the vertical: image rows cross the slats,
+so the belt is composited pixel by pixel; the arm at home is in view."""
+
+
+class Twins:
+    """Two cells stepped and commanded together; the scripted picker sees the first."""
+
+    def __init__(self, cells: tuple[ConveyorCell, ConveyorCell], check) -> None:
+        self.cells = cells
+        self.check = check
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.cells[0], name)
+
+    def apply_effector(self, m_dp: np.ndarray, w_e: float) -> None:
+        for cell in self.cells:
+            cell.apply_effector(m_dp, w_e)
+
+    def step(self) -> None:
+        for cell in self.cells:
+            cell.step()
+        if self.cells[0].tick % 40 == 0:
+            self.check(*(cell.read_camera() for cell in self.cells))
+
+
+def _pick_and_carry_away(cell: Any) -> None:
+    """Take cube 0 off the belt, lift it 15 cm, carry it out of the camera's view."""
+    servo = Servo(cell)
+    while not cell.cubes or cell.cube_pose(0)[0][0] < -0.40:
+        servo.hold(1)
+    rot = yaw_rotation(_grip_yaw(cell.cube_pose(0)[1]))
+    approach(servo, 0, np.zeros(3), rot)
+    servo.opening = cell.cubes[0].size_m - 0.01
+    feed = cell.belt.direction * cell.belt_speed
+    for _ in range(400):
+        servo.step_toward(cell.cube_pose(0)[0], rot, feed)
+    _go(servo, servo.tcp().translation + np.array([0.0, 0.0, 0.15]), rot)
+    _go(servo, np.array([0.30, 0.30, 0.30]), yaw_rotation(0.0))
+
+
+def _receptor(image: np.ndarray, camera: dict[str, Any]) -> tuple[bool, float, np.ndarray]:
+    """Found, width, and the pose (4x4) the reference agent's receptor makes of an image."""
+    out = measure_red_cube(
+        image,
+        width=camera["width"],
+        height=camera["height"],
+        T_0_C={"xyz": camera["pose"]["xyz"], "rpy": camera["pose"]["rpy"]},
+    )
+    return out["found"], out["w"], out["T_CG"].homogeneous
+
+
+def _near_red(image: np.ndarray) -> np.ndarray:
+    """Pixels within 10 px of a red one: what the receptor's blurs and boxes look at."""
+    red = RedRange().mask(image)
+    return cv2.dilate(red, np.ones((21, 21), np.uint8)) > 0
+
+
+CAMERAS = {
+    "default 640x480": {"width": 640, "height": 480},
+    "second pose": {"width": 640, "height": 480, "pose": SECOND_POSE},
+    "320x240": {"width": 320, "height": 240},
+}
+
+
+@pytest.mark.parametrize("camera", list(CAMERAS.values()), ids=list(CAMERAS))
+def test_composited_frames_are_the_full_render_and_the_receptor_agrees(make_cell, camera):
+    pose = camera.get("pose", {"xyz": (-0.25, 0.40, 0.55), "rpy": (math.pi, 0.0, math.pi / 2)})
+    camera = {**camera, "pose": pose}
+    cells = tuple(
+        make_cell(
+            SCENARIO,
+            CellConfig.model_validate(
+                {"camera": {**camera, "render": mode}, "belt": {"spawn_margin": 0.16}}
+            ),
+        )
+        for mode in ("composited", "full")
+    )
+    assert [c.camera.render_mode for c in cells] == ["composited", "full"]
+    seen = {"frames": 0, "lost": 0, "found": 0, "differing": [], "in_air": 0, "near_red": 0}
+
+    def check(composited: np.ndarray | None, full: np.ndarray | None) -> None:
+        seen["frames"] += 1
+        assert (composited is None) == (full is None)  # the same frames are lost
+        if composited is None:
+            seen["lost"] += 1
+            return
+        differing = np.any(composited != full, axis=2)
+        seen["differing"].append(int(differing.sum()))
+        assert differing.sum() <= MAX_DIFFERING_PIXELS
+        answer, reference = _receptor(composited, camera), _receptor(full, camera)
+        if not np.any(differing & (_near_red(composited) | _near_red(full))):
+            assert answer[:2] == reference[:2] and np.array_equal(answer[2], reference[2])
+        else:  # an edge pixel of a red cube: the same cube, far within the receptor's error
+            seen["near_red"] += 1
+            assert answer[0] == reference[0] and abs(answer[1] - reference[1]) < 1e-4  # 0.1 mm
+            assert np.abs(answer[2][:3, 3] - reference[2][:3, 3]).max() < 1e-4
+            assert np.abs(answer[2][:3, :3] - reference[2][:3, :3]).max() < 2e-3  # 0.1 degree
+        seen["found"] += answer[0]
+        cube = cells[0].cube_pose(0)
+        seen["in_air"] += cube is not None and cube[0][2] > 0.2
+
+    _pick_and_carry_away(Twins(cells, check))
+    sizes = sorted(c.size_m for c in cells[0].cubes)
+    assert sizes[0] == 0.03 and sizes[-1] == 0.06
+    assert cells[0].cubes[0].grasp_s is not None
+    assert np.ptp([c.belt_speed for c in cells]) == 0.0
+    for i in range(len(cells[0].cubes)):  # the cameras changed nothing in the physics
+        poses = [c.cube_pose(i) for c in cells]
+        assert poses[0] is None or np.array_equal(poses[0][0], poses[1][0])
+    assert seen["lost"] > 0 and seen["found"] >= 8 and seen["in_air"] > 0
+    assert seen["near_red"] <= 0.03 * seen["frames"]
+    composited = cells[0].camera.stats()
+    assert composited["render"] == "composited"
+    assert composited["full_frames"] <= 0.05 * composited["frames"]
+    print(
+        f"{camera['width']}x{camera['height']}: {seen['frames']} frames, "
+        f"{sum(x > 0 for x in seen['differing'])} with differing pixels "
+        f"({sum(seen['differing'])} in all, at most {max(seen['differing'])}), "
+        f"{seen['near_red']} near a red cube; {composited['full_frames']} rendered in full"
+    )
+
+
+def test_the_belt_is_composited_by_rows_for_the_default_camera_else_by_pixels(make_cell):
+    quiet = Scenario.model_validate({"duration_s": 0.001})
+    default = make_cell(quiet)
+    second = make_cell(quiet, CellConfig.model_validate({"camera": {"pose": SECOND_POSE}}))
+    assert default.camera._compositor.picture.by_rows
+    assert not second.camera._compositor.picture.by_rows
+
+
+def test_a_slat_edge_on_a_row_renders_the_frame_in_full(make_cell) -> None:
+    cell = make_cell(Scenario.model_validate({"duration_s": 0.001}))
+    picture = cell.camera._compositor.picture
+    row = len(picture._mid) // 2
+    belt = cell.belt
+    first_edge = float(np.min(belt.slat_offsets())) - belt.pitch / 2
+    for off_px, full in ((0.0, True), (0.1 * TIE_PX, True), (3 * TIE_PX, False)):
+        per_px = abs(picture._mid[row + 1] - picture._mid[row])
+        belt.travel = (
+            picture._mid[row] + off_px * per_px - first_edge
+        ) % belt.pitch + 2 * belt.pitch
+        before = cell.camera.stats()["full_frames"]
+        frame = cell.camera.frame()
+        assert cell.camera.stats()["full_frames"] - before == int(full)
+        assert np.array_equal(frame, cell.camera.full_frame())
+
+
+def test_windows_hold_every_foreground_pixel_whatever_the_arm_does(make_cell) -> None:
+    """Random arm poses, some with links across the camera's near plane or behind it."""
+    cell = make_cell(Scenario.model_validate({"duration_s": 0.001}))
+    compositor = cell.camera._compositor
+    foreground, m = compositor.foreground, compositor.m
+    rng = np.random.default_rng(7)
+    home = np.array(cell.config.arm.home_q)
+    across_near_plane = 0
+    for trial in range(40):
+        q = home + rng.normal(0.0, 0.5 if trial % 2 else 1.2, 6)
+        for joint, angle in zip(cell.arm.joints, q, strict=True):
+            p.resetJointState(cell.arm.body, joint, float(angle), physicsClientId=cell.client)
+        ((_, _, depth),) = foreground.draw([(0, 0, m.width, m.height)])
+        drawn = depth < 1.0
+        covered = np.zeros_like(drawn)
+        for u0, v0, u1, v1 in foreground.windows():
+            covered[v0:v1, u0:u1] = True
+        assert not np.any(drawn & ~covered), trial
+        tcp_depth = -m.to_eye(cell.tcp_pose()[0])[2]
+        across_near_plane += bool(drawn.any()) and tcp_depth < 3 * m.near
+    assert across_near_plane >= 1  # the gripper right at the lens, and still covered
+
+
+def test_merge_windows_joins_overlapping_and_nearby_windows() -> None:
+    assert merge_windows([(0, 0, 10, 10), (5, 5, 20, 20)]) == [(0, 0, 20, 20)]
+    far = [(0, 0, 10, 10), (500, 400, 520, 420)]
+    assert merge_windows(far) == far
+    assert merge_windows([(0, 0, 50, 50), (60, 0, 110, 50)]) == [(0, 0, 110, 50)]
+
+
+@pytest.mark.parametrize(
+    ("pose", "reason"),
+    [
+        ({"xyz": (0.60, 0.40, 0.55), "rpy": (math.pi, -0.6, math.pi / 2)}, "beyond the belt's end"),
+        ({"xyz": (-0.25, 0.60, 0.55), "rpy": (math.pi + 0.5, 0.0, math.pi / 2)}, "beside the belt"),
+        ({"xyz": (-0.25, 0.40, 0.13), "rpy": (math.pi, 0.0, math.pi / 2)}, "near plane"),
+    ],
+)
+def test_a_pose_that_could_see_a_slat_side_renders_in_full_and_says_so_once(
+    make_cell, pose, reason
+) -> None:
+    config = CellConfig.model_validate({"camera": {"pose": pose, "width": 64, "height": 48}})
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        cell = make_cell(Scenario.model_validate({"duration_s": 0.001}), config)
+        for _ in range(3):
+            cell.step()
+            cell.read_camera()
+    messages = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
+    assert len(messages) == 1 and reason in messages[0]
+    stats = cell.summary()["camera"]
+    assert stats["render"] == "full" and reason in stats["why_full"]
+    assert stats["full_frames"] == stats["frames"] == 3
+
+
+def test_the_default_pose_is_valid_for_compositing(make_cell) -> None:
+    cell = make_cell(Scenario.model_validate({"duration_s": 0.001}))
+    assert compositing_problem(cell.config.belt, cell.camera.projection) is None
+    assert cell.summary()["camera"]["render"] == "composited"
