@@ -17,6 +17,7 @@ import pytest
 from typer.testing import CliRunner
 
 from redcube.cli.main import app
+from redcube.view.rerun_log import rerun_available
 from tests.conftest import ROOT
 
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -39,6 +40,19 @@ def documented_commands() -> list[tuple[str, str]]:
 COMMANDS = documented_commands()
 
 
+def _trace_maker(doc: str, trace: str) -> list[str]:
+    """A quick run that writes `trace`: the doc's own `redcube run … --trace trace` for 2
+    simulated seconds without its video or recording, else the counter for one second."""
+    for name, command in COMMANDS:
+        argv = shlex.split(command)[1:]
+        writes = [b for a, b in zip(argv, argv[1:], strict=False) if a == "--trace"]
+        if name == doc and argv[0] == "run" and writes == [trace]:
+            dropped = {"--video", "--rerun", "--duration", "--report"}
+            quick = [a for i, a in enumerate(argv) if dropped.isdisjoint((a, argv[i - 1]))]
+            return [*quick, "--duration", "2", "--quiet"]
+    return ["run", "specs/examples/counter.yaml", "--duration", "1", "--trace", trace]
+
+
 def test_the_docs_show_commands():
     assert len(COMMANDS) >= 8
 
@@ -53,10 +67,11 @@ def test_documented_command_runs(doc, command, tmp_path, monkeypatch):
     argv = shlex.split(command)[1:]
     if argv[0] == "run" and "agent_a1" in argv[1] and "--duration" not in argv:
         argv += ["--duration", "2"]
-    if argv[:2] == ["trace", "summary"] and not Path(argv[2]).exists():
-        CliRunner().invoke(
-            app, ["run", "specs/examples/counter.yaml", "--duration", "1", "--trace", argv[2]]
-        )
+    if "--rerun" in argv and not rerun_available():
+        pytest.skip("the rerun extra is not installed: pip install -e '.[rerun]'")
+    if argv[0] == "trace" and not Path(argv[2]).exists():
+        made = CliRunner().invoke(app, _trace_maker(doc, argv[2]))
+        assert made.exit_code == 0, made.output
     result = CliRunner().invoke(app, argv)
     assert result.exit_code == 0, f"{doc}: {command}\n{result.output}"
     assert "Traceback" not in result.output
