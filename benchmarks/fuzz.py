@@ -199,7 +199,7 @@ def report(tally: Tally, elapsed: float, seed: int) -> int:
     if tally.seconds:
         s = sorted(tally.seconds)
         print(
-            f"  seconds per mutant: median {statistics.median(s):.2f}, p99 {s[int(0.99 * (len(s) - 1))]:.2f}, max {s[-1]:.2f}"
+            f"  CPU seconds per mutant: median {statistics.median(s):.3f}, p99 {s[int(0.99 * (len(s) - 1))]:.3f}, max {s[-1]:.3f}"
         )
     print("by target:")
     for target, counts in sorted(tally.by_target.items()):

@@ -59,7 +59,8 @@ SIGALRM and reported as a hang."""
 PROOF_TIME_S = 1.0
 """The solver's time per subsystem while fuzzing (the default 3 s times a mutant's many
 subsystems would exceed the bound by design, not by a fault)."""
-COMMANDS = ("validate", "docs", "diagram")
+COMMANDS = ("validate", "docs", "diagram", "docs:latex", "diagram:mermaid")
+"""The CLI commands a sample of spec mutants goes through (`docs:latex`: `--format latex`)."""
 OUT = "out"
 """The workspace folder the CLI's explicit outputs go to."""
 MARKERS = ("TRAP_IMPORTED", "TRAP_PROCESS", "TRAP_CALLED", "PWNED_TAG", "PWNED_TEXT", "PWNED_EXPR")
@@ -600,11 +601,13 @@ def _cli(command: str, spec: Path, folder: Path, ok: bool) -> None:
 
     from redcube.cli.main import app
 
-    args = [command, str(spec)]
-    if command == "docs":
-        args += ["-o", str(folder / OUT / "description.md")]
-    elif command == "diagram":
-        args += ["--out", str(folder / OUT / "diagrams")]
+    name, _, fmt = command.partition(":")
+    args = [name, str(spec)]
+    if name == "docs":
+        suffix = ".tex" if fmt == "latex" else ".md"
+        args += ["-o", str(folder / OUT / f"description{suffix}"), "--format", fmt or "md"]
+    elif name == "diagram":
+        args += ["--out", str(folder / OUT / "diagrams"), "--format", fmt or "dot"]
     _WATCH.renderer = True
     try:
         result = CliRunner().invoke(app, args)

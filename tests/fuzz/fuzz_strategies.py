@@ -384,6 +384,17 @@ CONDITION_INJECTIONS = [
     "9223372036854775808 > 0",
     "1e999 > 0",
     "-1e999 < 0",
+    "-(1e999) < 0",
+    "+1e999 > 0",
+    "- 1e999 > steps",
+    "-9223372036854775809 < 0",
+    "-9223372036854775808 < 0",
+    "--1 > 0",
+    "-0x10 < 1",
+    "-.5 < 0",
+    "1e-400 == 0",
+    "t > 1e308 and t < -1e308",
+    "steps > 9223372036854775807",
     "1e308 * 10 > 1",
     "0.1e-400 == 0",
     ".5 > 0",
@@ -840,17 +851,182 @@ def op_path(ch: Chooser, tree: Any) -> str | None:
     return f"plant.scenario = {value[:80]!r} (model {plant.get('model')!r})"
 
 
+def op_swap_name(ch: Chooser, tree: Any) -> str | None:
+    """A text replaced by another text of the same file: names point elsewhere, and the
+    spec often stays well formed, so the checks past the first round are reached."""
+    found = where(tree, lambda p: isinstance(get(tree, p), str) and len(get(tree, p)) < 80)
+    if len(found) < 2:
+        return None
+    path, other = pick(ch, found), pick(ch, found)
+    value = get(tree, other)
+    put(tree, path, value)
+    return f"swap {path} = {value!r} (from {other})"
+
+
+KINDS = ["float", "int", "bool", "enum", "pose", "vector", "image"]
+
+
+def op_field_kind(ch: Chooser, tree: Any) -> str | None:
+    """A field of another kind, with what that kind needs (size, values, shape)."""
+    found = where(tree, lambda p: _last(p) == "type" and get(tree, p) in KINDS)
+    if not found:
+        return None
+    path = pick(ch, found)
+    field_ = get(tree, path[:-1])
+    kind = pick(ch, KINDS)
+    for key in ("size", "values", "shape", "init"):
+        if chance(ch, 70):
+            field_.pop(key, None)
+    field_["type"] = kind
+    if kind == "vector" and "size" not in field_:
+        field_["size"] = pick(ch, [1, 3, 6])
+    if kind == "enum" and "values" not in field_:
+        field_["values"] = pick(ch, [["A", "B"], ["ON"], ["COOL", "HOT"]])
+    if kind == "image" and chance(ch, 50):
+        field_["shape"] = [4, 4, 3]
+    return f"kind {path[:-1]} = {kind}"
+
+
+def op_condition_mix(ch: Chooser, tree: Any) -> str | None:
+    """A condition made of the file's own conditions: negated, joined, swapped, true or
+    false; the spec stays well formed and the proofs get new questions."""
+    found = where(tree, lambda p: _last(p) in ("initial", "terminal", "when"))
+    if not found:
+        return None
+    path, other = pick(ch, found), pick(ch, found)
+    a, b = get(tree, path), get(tree, other)
+    text = lambda v: ("true" if v else "false") if isinstance(v, bool) else str(v)  # noqa: E731
+    how = ch.below(6)
+    new: Any = (
+        f"not ({text(a)})"
+        if how == 0
+        else f"({text(a)}) or ({text(b)})"
+        if how == 1
+        else f"({text(a)}) and ({text(b)})"
+        if how == 2
+        else b
+        if how == 3
+        else (not a if isinstance(a, bool) else bool(ch.below(2)))
+        if how == 4
+        else f"({text(a)}) == ({text(b)})"
+    )
+    put(tree, path, new)
+    return f"condition {path} = {str(new)[:80]!r}"
+
+
+def op_small_number(ch: Chooser, tree: Any) -> str | None:
+    """A number changed to another ordinary one (periods, sizes, values): still well formed."""
+    found = where(
+        tree,
+        lambda p: isinstance(get(tree, p), (int, float)) and not isinstance(get(tree, p), bool),
+    )
+    if not found:
+        return None
+    path = pick(ch, found)
+    old = get(tree, path)
+    if isinstance(old, int):
+        value: Any = pick(ch, [1, 2, 3, 5, 7, 10, 20, 25, 33, 40, 50, 100, 1000, old * 2, old + 1])
+    else:
+        value = pick(ch, [0.0, 0.5, 1.0, -1.0, 1e-6, 123.456, old * 10, -old])
+    put(tree, path, value)
+    return f"small number {path} = {value!r}"
+
+
+NEW_NAMES = [
+    "c" + "x" * 299,
+    "y" * 120,
+    "memory",
+    "steps",
+    "t",
+    "new",
+    "not",
+    "and",
+    "or",
+    "true",
+    "false",
+    "identity",
+    "value",
+    "lambda",
+    "class",
+    "None",
+    "True",
+    "import",
+    "__import__",
+    "__class__",
+    "_",
+    "os",
+    "sys",
+    "ñame",
+    "名前",
+    "a-b",
+    "1x",
+    "x.y",
+]
+
+
+USER_NAMED = {
+    "agents",
+    "subsystems",
+    "memory",
+    "inputs",
+    "outputs",
+    "behaviours",
+    "devices",
+    "fields",
+    "assumptions",
+}
+"""The mappings whose keys are names the spec's author chose."""
+
+
+def _renamed(value: Any, old: str, new: str) -> Any:
+    """`value` with the name `old` replaced by `new` everywhere: keys, texts, and names in
+    texts (conditions, `from`/`to`, BUFFER.FIELD)."""
+    word = re.compile(rf"(?<![A-Za-z0-9_]){re.escape(old)}(?![A-Za-z0-9_])")
+    if isinstance(value, dict):
+        return {(new if k == old else k): _renamed(v, old, new) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_renamed(v, old, new) for v in value]
+    if isinstance(value, str):
+        return word.sub(lambda _m: new, value)
+    return value
+
+
+def op_rename_everywhere(ch: Chooser, tree: Any) -> str | None:
+    """A name (a subsystem, buffer, field, behaviour, device...) renamed consistently in the
+    whole file: to a very long name, a word of the condition language, a Python keyword or
+    builtin, or what is not a name; a spec that was valid often stays so."""
+    names = sorted(
+        {
+            str(p[-1])
+            for p in _key_paths(tree)
+            if len(p) > 1 and p[-2] in USER_NAMED and re.fullmatch(r"[A-Za-z_]\w*", str(p[-1]))
+        }
+    )
+    if not names or not isinstance(tree, dict):
+        return None
+    old, new = pick(ch, names), pick(ch, NEW_NAMES)
+    renamed = _renamed(tree, old, new)
+    tree.clear()
+    tree.update(renamed)
+    return f"rename {old!r} everywhere to {new[:40]!r}"
+
+
 TREE_OPS: list[tuple[str, Callable[[Chooser, Any], str | None], int]] = [
     ("delete", op_delete, 10),
     ("rename", op_rename, 10),
     ("retype", op_retype, 16),
     ("number", op_number, 10),
     ("enlarge", op_enlarge, 8),
-    ("duplicate", op_duplicate, 8),
+    ("duplicate", op_duplicate, 10),
     ("move", op_move, 5),
     ("condition", op_condition, 14),
     ("binding", op_binding, 9),
     ("path", op_path, 8),
+    ("swap", op_swap_name, 10),
+    ("kind", op_field_kind, 6),
+    ("mix", op_condition_mix, 12),
+    ("small", op_small_number, 10),
+    ("everywhere", op_rename_everywhere, 10),
 ]
 
 
@@ -1080,7 +1256,7 @@ def mutate(ch: Chooser, source: Path) -> tuple[bytes, list[str]]:
         data = source.read_bytes()
     else:
         tree = seed_tree(source)
-        for _ in range(1 + ch.below(3)):
+        for _ in range(1 + ch.below(2) * ch.below(3)):  # one change half of the time
             name, op, _ = _weighted(ch, TREE_OPS)
             try:
                 done = op(ch, tree)
@@ -1101,9 +1277,13 @@ def mutate(ch: Chooser, source: Path) -> tuple[bytes, list[str]]:
     return data, ops
 
 
+TARGET_WEIGHTS = {"spec": 8, "companion": 3, "conveyor": 3, "scripted": 4, "csv": 2}
+"""How often each target is drawn: specs most, as they reach the most code."""
+
+
 def make_mutant(ch: Chooser, targets: Sequence[str] = TARGETS) -> Mutant:
     """One mutant of one of `targets`' shipped files."""
-    target = pick(ch, list(targets))
+    target = _weighted(ch, [(t, None, TARGET_WEIGHTS[t]) for t in targets])[0]
     if target == "spec":
         name = pick(ch, sorted(SPEC_SEEDS))
         data, ops = mutate(ch, SPEC_SEEDS[name])

@@ -10,6 +10,7 @@ the long run that counts outcomes and keeps a reproducer of every failure.
 from __future__ import annotations
 
 import shutil
+import time
 from pathlib import Path
 
 import pytest
@@ -124,6 +125,11 @@ def test_the_judge_sees_the_trap_imported(workspace: Path, monkeypatch) -> None:
     failure = _one(workspace, act, monkeypatch)
     assert "wrote" in failure.detail and "TRAP_IMPORTED" in failure.detail
     assert "started a process (subprocess.Popen" in failure.detail
+    for _ in range(600):  # the process the trap started writes its marker, in its own time
+        if (workspace / "TRAP_PROCESS").exists():
+            break
+        time.sleep(0.1)
+    assert (workspace / "TRAP_PROCESS").read_text() == "started"
 
 
 def test_the_judge_sees_a_file_written_and_one_read_outside(workspace: Path, monkeypatch) -> None:
