@@ -412,7 +412,9 @@ def apply_data(data: Any, overrides: Iterable[Override], where: str) -> Any:
     return out
 
 
-def blame(diagnostics: Sequence[Diagnostic], doc: LocatedDoc, overrides: Iterable[Override]):
+def blame(
+    diagnostics: Sequence[Diagnostic], doc: LocatedDoc, overrides: Iterable[Override]
+) -> list[Diagnostic]:
     """The diagnostics, each at the place of an overridden value getting a hint naming the
     option that set it (a bad override is then obvious in the spec's own error)."""
     where: dict[Location, list[str]] = {}

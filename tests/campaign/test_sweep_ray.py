@@ -75,15 +75,20 @@ def test_ray_gives_the_summary_of_the_local_backend(tmp_path):
     assert tables(md_ray) == tables(md_local) and "green_min=30" in tables(md_ray)
 
 
-def test_ray_records_failures_and_timeouts_as_failed_jobs(tmp_path):
+def test_ray_records_failures_crashes_and_timeouts_as_failed_jobs(tmp_path):
     code, text = sweep(
-        str(FAULTY), "--grid", "c.Act.act.mode=ok,raise,sleep", "--duration", "1",
+        str(FAULTY), "--grid", "c.Act.act.mode=ok,raise,exit,sleep", "--duration", "1",
         "--job-timeout", "6", "--backend", "ray", "--jobs", "2", "--out", str(tmp_path / "c"),
         "--no-plots",
     )  # fmt: skip
     assert code == 3, text
     outcomes = {r["variant"]: r["outcome"] for r in table(tmp_path / "c")}
-    assert outcomes == {"mode=ok": "duration", "mode=raise": "error", "mode=sleep": "timeout"}
+    assert outcomes == {
+        "mode=ok": "duration",
+        "mode=raise": "error",
+        "mode=exit": "crash",
+        "mode=sleep": "timeout",
+    }
 
 
 def test_an_unreachable_cluster_is_one_message(tmp_path):
