@@ -512,3 +512,51 @@ def _flow(value: Any) -> str:
 
 def _key(value: Any) -> str:
     return json.dumps(value, sort_keys=True, default=str)
+
+
+# -- what can be overridden -----------------------------------------------------------------------
+def listing(data: Any) -> list[tuple[str, Any]]:
+    """Every value of the spec worth varying, by its shortest PATH, with its value now:
+    periods, memory fields' initial values, block parameters, device and plant parameters."""
+    out: list[tuple[str, Any]] = []
+    for name, (_, sub) in _subsystems(data).items():
+        out.append((f"{name}.period_ms", sub.get("period_ms")))
+        memory = sub.get("memory") if isinstance(sub.get("memory"), dict) else {}
+        for field_name, f in memory.items():
+            if isinstance(f, dict) and "init" in f:
+                out.append((f"{name}.memory.{_quote(field_name)}", f["init"]))
+        behaviours = sub.get("behaviours") if isinstance(sub.get("behaviours"), dict) else {}
+        for behaviour, body in behaviours.items():
+            blocks = [b for tr in _items(body, "transitions") for b in _items(tr, "blocks")]
+            for block in blocks:
+                params = block.get("params") if isinstance(block, dict) else None
+                if not isinstance(params, dict):
+                    continue
+                label = _unique_name(block, blocks)
+                for param, value in params.items():
+                    out.append((f"{name}.{behaviour}.{_quote(label)}.{_quote(param)}", value))
+    for name, device in _devices(data).items():
+        if isinstance(device, dict):
+            out.append((f"{name}.period_ms", device.get("period_ms")))
+            params = device.get("params") if isinstance(device.get("params"), dict) else {}
+            out += [(f"{name}.params.{_quote(k)}", v) for k, v in params.items()]
+    plant = data.get("plant") if isinstance(data, dict) else None
+    if isinstance(plant, dict) and isinstance(plant.get("params"), dict):
+        out += [(f"plant.params.{_quote(k)}", v) for k, v in plant["params"].items()]
+    return out
+
+
+def _unique_name(block: dict[str, Any], blocks: list[Any]) -> str:
+    """The block's function name when no other block of the behaviour has it, else its id
+    or label."""
+    names = [_block_names(b) for b in blocks]
+    call = str(block.get("call", "")).rpartition(":")[2]
+    for candidate in (call, block.get("id"), block.get("label")):
+        if candidate and sum(str(candidate) in n for n in names) == 1:
+            return str(candidate)
+    return call
+
+
+def _quote(segment: Any) -> str:
+    text = str(segment)
+    return text if re.fullmatch(r"[^.\[\]\"\s]+", text) else f'"{text}"'

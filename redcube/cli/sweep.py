@@ -14,6 +14,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from typer.core import TyperGroup
 
 from redcube.campaign.backends import Backend, CampaignError, LocalBackend, RayBackend, import_ray
+from redcube.campaign.overrides import listing
 from redcube.campaign.plan import CampaignRequest, Plan, make_plan
 from redcube.campaign.plots import draw
 from redcube.campaign.store import Store, prepare, read_json
@@ -31,6 +32,7 @@ from redcube.cli.common import (
     print_diagnostics,
 )
 from redcube.errors import SpecError
+from redcube.spec.source import load_yaml
 
 EXIT_FAILED_JOBS = 3
 EXIT_INTERRUPTED = 130
@@ -54,7 +56,8 @@ app = typer.Typer(
         "Campaigns: `redcube sweep SPEC [--scenario F]... [--seeds 1-100] [--set P=V]... "
         "[--grid P=V1,V2]... --out DIR` runs SPEC for every scenario × variant × seed, "
         "locally or on Ray, resumably, and writes reports, tables and plots; "
-        "`redcube sweep summary DIR` reprints the summary. See docs/campaigns.md."
+        "`redcube sweep summary DIR` reprints the summary; `redcube sweep paths SPEC` lists the "
+        "values to override. See docs/campaigns.md."
     ),
 )
 
@@ -390,5 +393,27 @@ def summary_cmd(
     raise typer.Exit(EXIT_OK)
 
 
+def paths_cmd(
+    spec: Annotated[Path, typer.Argument(help="The spec whose values to list.")],
+) -> None:
+    """List the override PATHs of SPEC's periods, initial memory, block and device
+    parameters, each with its value now (any other key can be named too)."""
+    try:
+        doc = load_yaml(spec)
+    except SpecError as exc:
+        print_diagnostics(exc.diagnostics)
+        raise typer.Exit(EXIT_INVALID) from None
+    for path, value in listing(doc.data):
+        out.print(f"{path}={_flow(value)}", markup=False)
+    raise typer.Exit(EXIT_OK)
+
+
+def _flow(value: Any) -> str:
+    import json
+
+    return json.dumps(value, separators=(", ", ": ")) if not isinstance(value, str) else value
+
+
 app.command("run")(guarded(run))
 app.command("summary")(guarded(summary_cmd))
+app.command("paths")(guarded(paths_cmd))

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from redcube.campaign.overrides import apply, parse_path, read_grids, read_sets
+from redcube.campaign.overrides import apply, listing, parse_path, read_grids, read_sets
 from redcube.campaign.plan import CampaignRequest, make_plan, parse_seeds
+from redcube.cli.main import app
 from redcube.errors import SpecError
 from redcube.spec.source import load_yaml
 from tests.conftest import SPECS
@@ -216,3 +217,25 @@ def test_bad_campaigns_are_refused_before_anything_runs(request_, says):
 
 def test_a_path_is_split_by_dots_and_brackets():
     assert parse_path("--set", 'a.b[2]."c d".3') == ["a", "b", 2, "c d", 3]
+
+
+@pytest.mark.parametrize("spec", [A1, THERMOSTAT, TRAFFIC], ids=lambda p: p.stem)
+def test_every_listed_path_resolves_to_the_value_it_shows(spec):
+    doc = load_yaml(spec)
+    listed = listing(doc.data)
+    assert len(listed) >= 10
+    for path, value in listed:
+        (o,) = read_sets([f"{path}=0"], doc.data)
+        (target,) = o.targets
+        node = doc.data
+        for key in target:
+            node = node[key]
+        assert node == value, path
+
+
+def test_the_paths_command_lists_them(runner):
+    result = runner.invoke(app, ["sweep", "paths", str(THERMOSTAT)])
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert "thermo.Smooth.smooth.alpha=0.5" in lines and "c.period_ms=2000" in lines
+    assert "plant.params.band_degc=[20.5, 21.5]" in lines
