@@ -118,4 +118,11 @@ def _static_plant(target: str, module_name: str, attr: str, path: Path) -> type[
 
 
 def _is_plant(obj: object) -> bool:
-    return isinstance(obj, type) and issubclass(obj, Plant) and obj is not Plant
+    """A class derived from Plant, other than the base class and the stand-in for a class
+    read from its source (which are not plants one can run)."""
+    return (
+        isinstance(obj, type)
+        and issubclass(obj, Plant)
+        and obj is not Plant
+        and not issubclass(obj, SourcePlant)
+    )
