@@ -284,3 +284,17 @@ def test_ctrl_c_keeps_every_finished_report_and_the_same_command_goes_on(tmp_pat
     assert again.returncode == 0, again.stderr
     assert f"{len(kept)} already done" in again.stdout
     assert len(list((out / "jobs").rglob("*.json"))) == 12
+
+
+def test_retry_failed_runs_the_failed_jobs_again(tmp_path):
+    args = [str(FAULTY), "--set", "c.Act.act.mode=raise", "--seeds", "1-2", "--duration", "1",
+            "--no-plots", "--out", str(tmp_path / "c")]  # fmt: skip
+    code, text = sweep(*args)
+    assert code == 3 and "2 to run" in text
+    first = {k: r["job"]["elapsed_s"] for k, r in reports(tmp_path / "c").items()}
+    code, text = sweep(*args)
+    assert code == 3 and "nothing to do" in text and "(2 failed)" in text
+    code, text = sweep(*args, "--retry-failed")
+    assert code == 3 and "2 to run" in text
+    again = reports(tmp_path / "c")
+    assert set(again) == set(first) and all(r["job"]["failure"] == "error" for r in again.values())
