@@ -73,6 +73,8 @@ class Arm:
         self._kd = (cfg.velocity_gain,) * 8
         self._sent: tuple[float, ...] = ()
         self._sent_velocities: tuple[float, ...] = ()
+        self._queued = False  # increments wait in _pending
+        self._settled = False  # q_ref has reached q_cmd and the last targets were sent
         self._reset_state()
         self._set_speed_limits()
         self._couple_fingers()
@@ -114,22 +116,29 @@ class Arm:
         m_dp = np.asarray(m_dp, dtype=float).reshape(6)
         if not np.all(np.isfinite(m_dp)) or not np.isfinite(w_e):
             raise ValueError("effector command must be finite")
-        self._pending += m_dp
+        if m_dp.any():
+            self._pending += m_dp
+            self._queued = True
         self.w_cmd = float(min(max(w_e, 0.0), MAX_OPENING_M))
 
     def actuate(self) -> None:
         """Apply the queued command and set the servo targets for the coming step: one call
-        for all eight joints, and none when the targets are those already set."""
-        self.q_cmd = np.clip(self.q_cmd + self._pending / self.gear, self.lower, self.upper)
-        self._pending[:] = 0.0
+        for all eight joints, and none when the targets are those already set (at rest)."""
+        if not self._queued and self._settled and self.w_ref == self.w_cmd:
+            return  # PyBullet's motors keep their targets from step to step
+        if self._queued:
+            self.q_cmd = np.clip(self.q_cmd + self._pending / self.gear, self.lower, self.upper)
+            self._pending[:] = 0.0
+            self._queued = False
         step = np.clip(self.q_cmd - self.q_ref, -self._max_step, self._max_step)
         self.q_ref = self.q_ref + step
+        self._settled = bool(np.array_equal(self.q_ref, self.q_cmd)) and not step.any()
         w_step = 2 * self.cfg.finger_speed_mps * self.dt
         self.w_ref += min(max(self.w_cmd - self.w_ref, -w_step), w_step)
         targets = (*self.q_ref.tolist(), self.w_ref / 2, self.w_ref / 2)
         velocities = (*(step / self.dt).tolist(), 0.0, 0.0)
         if targets == self._sent and velocities == self._sent_velocities:
-            return  # PyBullet's motors keep their targets from step to step
+            return
         p.setJointMotorControlArray(
             self.body,
             self._servoed,

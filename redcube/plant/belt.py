@@ -34,6 +34,8 @@ from redcube.plant.scenario import SpeedProfile
 
 SLAT_COLORS = ((0.20, 0.21, 0.23, 1.0), (0.25, 0.26, 0.28, 1.0))
 """Two dark shades, alternating, so the belt's motion shows in a video."""
+SLOTS_PER_BODY = 16
+"""PyBullet takes at most 16 shapes in one visual shape array."""
 SLAT_PHASE_M = 2.3e-5
 """Where the ring starts: slat i's centre is (i + 1/2) pitches plus this from the belt's
 start, at zero travel. With 0, the default camera has a slat edge exactly on its centre row
@@ -136,11 +138,13 @@ class Belt:
         self.carrier = cfg.carrier
         self.follow_slats = follow_slats
         """Place the drawn slats after every step (a GUI window shows the belt moving)."""
-        physical = cfg.carrier == "slats"
-        self.slats = [self._make_slat(i, physical) for i in range(self.count)]
-        if physical:
+        if cfg.carrier == "slats":
+            self.slats = [self._make_slat(i) for i in range(self.count)]
             self.bodies = frozenset(self.slats)
+            self._shades: list[int | None] = []
         else:
+            self.slats = self._make_drawn_ring()
+            self._shades = [i % 2 for i in range(self.count)]  # slot j's shade now
             self.box = self._make_box()
             self._box_place = [float(v) for v in np.array(cfg.pose.xyz) - [0, 0, self._half_t]]
             self.bodies = frozenset((self.box,))
@@ -154,24 +158,38 @@ class Belt:
         """The bodies that carry cubes (kept for callers of the slat ring's name)."""
         return self.bodies
 
-    def _make_slat(self, i: int, physical: bool) -> int:
+    def _make_slat(self, i: int) -> int:
         half = (self.pitch / 2, self.cfg.width / 2, self._half_t)
-        col = (
-            p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
-            if physical
-            else -1
-        )
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
         vis = p.createVisualShape(
             p.GEOM_BOX, halfExtents=half, rgbaColor=SLAT_COLORS[i % 2], physicsClientId=self.client
         )
         body = p.createMultiBody(
             0.0, col, vis, self._slat_position(self._u[i]), self._quat, physicsClientId=self.client
         )
-        if physical:
-            p.changeDynamics(
-                body, -1, lateralFriction=self.cfg.friction, physicsClientId=self.client
-            )
+        p.changeDynamics(body, -1, lateralFriction=self.cfg.friction, physicsClientId=self.client)
         return body
+
+    def _make_drawn_ring(self) -> list[int]:
+        """The slats to draw, as slots of visual shapes (no collision shape) side by side,
+        SLOTS_PER_BODY to a body: slot j holds the j-th slat from the belt's start. Each body
+        costs the physics step about what one box does; a body per slat cost 5 µs a step."""
+        half = [self.pitch / 2, self.cfg.width / 2, self._half_t]
+        bodies = []
+        for first in range(0, self.count, SLOTS_PER_BODY):
+            n = min(SLOTS_PER_BODY, self.count - first)
+            vis = p.createVisualShapeArray(
+                [p.GEOM_BOX] * n,
+                halfExtents=[half] * n,
+                rgbaColors=[list(SLAT_COLORS[(first + k) % 2]) for k in range(n)],
+                visualFramePositions=[[k * self.pitch, 0.0, 0.0] for k in range(n)],
+                physicsClientId=self.client,
+            )
+            place = self._slat_position(self._offsets[first])
+            bodies.append(
+                p.createMultiBody(0.0, -1, vis, place, self._quat, physicsClientId=self.client)
+            )
+        return bodies
 
     def _make_box(self) -> int:
         half = (self.cfg.length / 2, self.cfg.width / 2, self._half_t)
@@ -198,15 +216,17 @@ class Belt:
         for body in self.bodies:
             p.resetBaseVelocity(body, vel, (0.0, 0.0, 0.0), physicsClientId=self.client)
 
-    def advance(self, dt: float) -> None:
+    def advance(self, dt: float, next_speed: float | None = None) -> None:
         """Account for one step of travel: put the box back, or move slats that passed the
-        end back to the start."""
+        end back to the start; then take `next_speed` (if given) for the coming step."""
         self.travel += self.speed * dt
         if self.carrier == "box":  # putting the box back also stops it: give it its speed
+            if next_speed is not None:
+                self.speed = next_speed
             p.resetBasePositionAndOrientation(
                 self.box, self._box_place, self._quat, physicsClientId=self.client
             )
-            vel = (self.direction * self.speed).tolist()
+            vel = [self._dx * self.speed, self._dy * self.speed, 0.0]
             p.resetBaseVelocity(self.box, vel, (0.0, 0.0, 0.0), physicsClientId=self.client)
             if self.follow_slats:
                 self.sync_slats()
@@ -220,6 +240,8 @@ class Belt:
             )
             vel = (self.direction * self.speed).tolist()
             p.resetBaseVelocity(self.slats[i], vel, (0.0, 0.0, 0.0), physicsClientId=self.client)
+        if next_speed is not None:
+            self.set_speed(next_speed)
 
     def slat_offsets(self) -> np.ndarray:
         """Each slat's centre as distance from the belt's start (m), in ring order: where the
@@ -229,15 +251,61 @@ class Belt:
         return (self._offsets + self.travel) % self.cfg.length
 
     def sync_slats(self) -> None:
-        """Place the drawn slats where the ring is now (the box carrier only: physical slats
-        are always in place). Cheap when nothing moved since the last call."""
+        """Put the drawn slats where the ring is now, in their shades (the box carrier
+        only: physical slats are always in place). Nothing to do when nothing moved."""
         if self.carrier == "slats" or self._synced_travel == self.travel:
             return
-        for body, u in zip(self.slats, self.slat_offsets(), strict=True):
+        offsets = self.slat_offsets()
+        order = np.argsort(offsets)
+        for b, body in enumerate(self.slats):
+            first = b * SLOTS_PER_BODY
             p.resetBasePositionAndOrientation(
-                body, self._slat_position(u), self._quat, physicsClientId=self.client
+                body,
+                self._slat_position(offsets[order[first]]),
+                self._quat,
+                physicsClientId=self.client,
             )
+        for j, ring_index in enumerate(order.tolist()):
+            shade = ring_index % 2
+            if self._shades[j] != shade:
+                body, k = self.slats[j // SLOTS_PER_BODY], j % SLOTS_PER_BODY
+                p.changeVisualShape(
+                    body,
+                    -1,
+                    shapeIndex=k,
+                    rgbaColor=SLAT_COLORS[shade],
+                    physicsClientId=self.client,
+                )
+                self._shades[j] = shade
         self._synced_travel = self.travel
+
+    def drawn_visuals(self) -> list[tuple[int, int, int, tuple[float, ...]]]:
+        """Every drawn slat as (body, link, shape index, colour): what to hide while only
+        the foreground is rendered, and how to show it again."""
+        if self.carrier == "slats":
+            return [(body, -1, -1, SLAT_COLORS[i % 2]) for i, body in enumerate(self.slats)]
+        return [
+            (self.slats[j // SLOTS_PER_BODY], -1, j % SLOTS_PER_BODY, SLAT_COLORS[shade])
+            for j, shade in enumerate(self._shades)
+        ]
+
+    def drawn_slats(self) -> list[tuple[np.ndarray, int]]:
+        """Where PyBullet draws each slat (centre in frame 0) and its shade (0 or 1), from
+        the start of the belt on: what a whole render shows (for tests)."""
+        out = []
+        if self.carrier == "slats":
+            for i, body in enumerate(self.slats):
+                pos = p.getBasePositionAndOrientation(body, physicsClientId=self.client)[0]
+                out.append((np.array(pos), i % 2))
+        else:
+            for b, body in enumerate(self.slats):
+                pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+                shapes = p.getVisualShapeData(body, physicsClientId=self.client)
+                for k, shape in enumerate(shapes):
+                    centre = p.multiplyTransforms(pos, orn, shape[5], (0, 0, 0, 1))[0]
+                    # the shade as set (PyBullet reports one colour for all of a body's shapes)
+                    out.append((np.array(centre), self._shades[b * SLOTS_PER_BODY + k]))
+        return sorted(out, key=lambda item: self.along(item[0]))
 
     def along(self, xyz: Sequence[float]) -> float:
         """Distance of a point from the belt's start, measured along the direction of travel."""

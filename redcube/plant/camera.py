@@ -73,7 +73,12 @@ class Camera:
         self.frames = 0
 
     def composite(
-        self, belt: Any, container: ContainerConfig, background: list[int], gui: bool = False
+        self,
+        belt: Any,
+        container: ContainerConfig,
+        background: list[int],
+        hidden: Callable[[], list[Any]],
+        gui: bool = False,
     ) -> None:
         """Composite frames from now on (see redcube/plant/compositing.py), if the pose
         allows it; otherwise keep rendering in full and say why, once."""
@@ -92,7 +97,9 @@ class Camera:
                 stacklevel=3,
             )
             return
-        self._compositor = Compositor(self.client, self.projection, belt, container, background)
+        self._compositor = Compositor(
+            self.client, self.projection, belt, container, background, hidden
+        )
         self.render_mode = "composited"
 
     def intrinsics(self) -> np.ndarray:

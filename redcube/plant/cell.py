@@ -12,6 +12,10 @@ read, and no global random state is touched.
 
 from __future__ import annotations
 
+import time
+from collections import defaultdict
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -23,7 +27,15 @@ from redcube.plant.camera import Camera, side_projection, side_view
 from redcube.plant.config import CellConfig
 from redcube.plant.cubes import CubeDraw, CubeRecord, create_cube_body, draw_cube
 from redcube.plant.scenario import Scenario, cubes_reach_m
-from redcube.plant.scene import DT_S, add_container, add_floor, configure, connect, show_floor
+from redcube.plant.scene import (
+    CONTAINER_RGBA,
+    DT_S,
+    add_container,
+    add_floor,
+    configure,
+    connect,
+    show_floor,
+)
 from redcube.plant.scoring import Container, Scorer
 
 CAP_EXTRA_S = 30.0
@@ -59,7 +71,9 @@ class ConveyorCell:
         """What the composited pictures hold: drawn once, hidden while windows are drawn."""
         self._side_views: dict[tuple[int, int], Any] = {}
         if self.config.camera.render == "composited":
-            self.camera.composite(self.belt, self.config.container, self._background, gui=gui)
+            self.camera.composite(
+                self.belt, self.config.container, self._background, self._hidden, gui=gui
+            )
         self.speed = BeltSpeed(self.scenario.belt.speed_mps, belt_rng)
         self.belt.set_speed(self.speed.value)
         container = Container(self.config.container)
@@ -68,8 +82,19 @@ class ConveyorCell:
         self._next: CubeDraw = draw_cube(self.scenario.cubes, cube_rng)
         self._next_at_travel = 0.0
         self.tick = 0
+        self._spawn_end = round(self.scenario.duration_s * 1000)
         self.cubes: list[CubeRecord] = []
         self._closed = False
+        self.profile: StepProfile | None = None
+        """Set a StepProfile to account for the time of each phase of a step and of the
+        device reads (benchmarks/plant.py); None costs nothing."""
+        self._phases = (
+            ("arm_command", self.arm.actuate),
+            ("spawning", self._spawn_due),
+            ("physics", self._simulate),
+            ("belt", self._move_belt),
+            ("scoring", self._score),
+        )
 
     # -- time -----------------------------------------------------------------------------
 
@@ -81,7 +106,7 @@ class ConveyorCell:
     @property
     def spawning(self) -> bool:
         """Whether the spawn window is still open."""
-        return self.tick < round(self.scenario.duration_s * 1000)
+        return self.tick < self._spawn_end
 
     @property
     def cap_tick(self) -> int:
@@ -93,19 +118,40 @@ class ConveyorCell:
         """Spawn window over and every cube has a final outcome, or the time cap reached."""
         if self.tick >= self.cap_tick:
             return True
-        return not self.spawning and all(c.final for c in self.cubes)
+        return not self.spawning and not self.scorer.live  # live: spawned, not yet final
 
     def step(self) -> None:
         """Advance 1 ms: effector command, spawning, physics, belt, scoring."""
         if self.tick >= self.cap_tick:
             return
-        self.arm.actuate()
-        if self.spawning and self.belt.travel >= self._next_at_travel:
+        profile = self.profile
+        if profile is None:
+            for _, phase in self._phases:
+                phase()
+            return
+        clock = profile.clock
+        for name, phase in self._phases:
+            start = clock()
+            phase()
+            profile.seconds[name] += clock() - start
+        profile.steps += 1
+
+    def _hidden(self) -> list[tuple[int, int, int, tuple[float, ...]]]:
+        """The background's visible shapes, to hide while only the foreground is drawn."""
+        return [(self.container_body, -1, -1, CONTAINER_RGBA), *self.belt.drawn_visuals()]
+
+    def _spawn_due(self) -> None:
+        if self.tick < self._spawn_end and self.belt.travel >= self._next_at_travel:
             self._spawn()
+
+    def _simulate(self) -> None:
         p.stepSimulation(physicsClientId=self.client)
-        self.belt.advance(DT_S)
         self.tick += 1
-        self.belt.set_speed(self.speed.advance(DT_S))
+
+    def _move_belt(self) -> None:
+        self.belt.advance(DT_S, self.speed.advance(DT_S))
+
+    def _score(self) -> None:
         self.scorer.update(self.time_s)
         if self.tick >= self.cap_tick:
             self.scorer.stop(self.time_s)
@@ -155,11 +201,15 @@ class ConveyorCell:
 
     def read_effector(self) -> dict[str, Any]:
         """Real effector output: {"m_c": motor positions (6,), "w_c": opening (m)}."""
-        return self.arm.read()
+        if self.profile is None:
+            return self.arm.read()
+        return self.profile.time("arm_read", self.arm.read)
 
     def read_camera(self) -> np.ndarray | None:
         """Real receptor output: the RGB frame rendered now, or None if it is lost."""
-        return self.camera.read()
+        if self.profile is None:
+            return self.camera.read()
+        return self.profile.time("camera", self.camera.read)
 
     def camera_intrinsics(self) -> np.ndarray:
         """The camera's 3x3 pinhole matrix K."""
@@ -203,6 +253,7 @@ class ConveyorCell:
                     self.belt,
                     self.config.container,
                     self._background,
+                    self._hidden,
                 )
                 self._side_views[(width, height)] = side
             return side.frame()
@@ -243,6 +294,23 @@ class ConveyorCell:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+@dataclass
+class StepProfile:
+    """Where a cell's time goes: seconds (by `clock`) of each phase of its steps (arm
+    command, spawning, physics, belt, scoring) and of its device reads (arm, camera)."""
+
+    clock: Callable[[], float] = time.perf_counter
+    seconds: defaultdict[str, float] = field(default_factory=lambda: defaultdict(float))
+    steps: int = 0
+
+    def time(self, name: str, call: Callable[[], Any]) -> Any:
+        start = self.clock()
+        try:
+            return call()
+        finally:
+            self.seconds[name] += self.clock() - start
 
 
 def _check_fits(config: CellConfig, scenario: Scenario) -> None:

@@ -43,6 +43,7 @@ full (docs/plant.md, "The camera").
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,6 +72,8 @@ WINDOW_COST_PX = 6000
 """Two windows are drawn as one when that adds fewer pixels than this: a window costs
 about as much as filling this many pixels of a cleared buffer."""
 PHASES = 3
+Visual = tuple[int, int, int, tuple[float, ...]]
+"""A visual shape as (body, link, shape index or -1 for all of the link's, colour)."""
 
 
 def compositing_problem(belt: BeltConfig, projection: Projection) -> str | None:
@@ -319,18 +322,18 @@ class Foreground:
     """Every body but the belt's slats, the container and the floor: where it is in the
     image (windows around its visual shapes' boxes) and what it looks like there."""
 
-    def __init__(self, client: int, projection: Projection, background: list[int]) -> None:
+    def __init__(
+        self,
+        client: int,
+        projection: Projection,
+        background: list[int],
+        hidden: Callable[[], list[Visual]],
+    ) -> None:
         self.client = client
         self.m = projection
         self.background = frozenset(background)
-        self._hide: list[tuple[int, int, tuple[float, ...]]] = []
-        for body in background:
-            seen = set()
-            for shape in p.getVisualShapeData(body, physicsClientId=client):
-                link, rgba = shape[1], tuple(shape[7])
-                if link not in seen and rgba[3] > 0.0:
-                    seen.add(link)
-                    self._hide.append((body, link, rgba))
+        self.hidden = hidden
+        """The background's visible shapes now: hidden while windows are drawn."""
         self._shapes: dict[int, tuple[tuple, _Shapes]] = {}
 
     def bodies(self) -> list[int]:
@@ -370,8 +373,11 @@ class Foreground:
     def draw(self, windows: list[Rect]) -> list[tuple[Rect, np.ndarray, np.ndarray]]:
         """Each window rendered with the background hidden: (window, rgb, depth)."""
         c, m = self.client, self.m
-        out = []
-        for body, link, _ in self._hide:
+        out: list[tuple[Rect, np.ndarray, np.ndarray]] = []
+        if not windows:
+            return out
+        shown = self.hidden()
+        for body, link in {(body, link) for body, link, _, _ in shown}:
             p.changeVisualShape(body, link, rgbaColor=(1.0, 1.0, 1.0, 0.0), physicsClientId=c)
         try:
             for rect in windows:
@@ -379,8 +385,8 @@ class Foreground:
                 rgb, depth = render_rgbd(c, u1 - u0, v1 - v0, m.view, m.window(rect))
                 out.append((rect, rgb, depth))
         finally:
-            for body, link, rgba in self._hide:
-                p.changeVisualShape(body, link, rgbaColor=rgba, physicsClientId=c)
+            for body, link, shape, rgba in shown:
+                p.changeVisualShape(body, link, shapeIndex=shape, rgbaColor=rgba, physicsClientId=c)
         return out
 
 
@@ -510,12 +516,13 @@ class Compositor:
         belt: Belt,
         container: ContainerConfig,
         background: list[int],
+        hidden: Callable[[], list[Visual]],
     ) -> None:
         self.client = client
         self.m = projection
         self.belt = belt
         self.picture = BeltPicture(projection, belt.cfg, container)
-        self.foreground = Foreground(client, projection, background)
+        self.foreground = Foreground(client, projection, background, hidden)
         self.frames = 0
         self.full_frames = 0
         self.windows_drawn = 0
@@ -554,6 +561,7 @@ class SideView:
         belt: Belt,
         container: ContainerConfig,
         background: list[int],
+        hidden: Callable[[], list[Visual]],
     ) -> None:
         self.m = projection
         self.belt = belt
@@ -568,7 +576,7 @@ class SideView:
             0.0,
             belt.cfg.length - 1e-9,
         )
-        self.foreground = Foreground(client, projection, background)
+        self.foreground = Foreground(client, projection, background, hidden)
 
     def _depth_along(self, u: np.ndarray, v: np.ndarray, depth: np.ndarray) -> np.ndarray:
         origin, direction = self.m.rays(u, v)

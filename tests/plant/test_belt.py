@@ -100,11 +100,14 @@ def test_slats_wrap_and_keep_the_surface_continuous(make_cell, carrier) -> None:
     belt = cell.belt
     assert belt.travel > 2 * belt.pitch  # several slats have wrapped around
     belt.sync_slats()  # the drawn slats of the box carrier are placed when drawn
-    where = [p.getBasePositionAndOrientation(s, physicsClientId=cell.client)[0] for s in belt.slats]
-    along = [belt.along(w) for w in where]
-    assert np.allclose(along, belt.slat_offsets(), atol=1e-9)  # the layout the camera uses
-    assert np.allclose(np.diff(np.sort(along)), belt.pitch, atol=1e-6)
-    assert np.allclose([w[2] for w in where], belt.top - cell.config.belt.slat_thickness / 2)
+    drawn = belt.drawn_slats()
+    offsets = belt.slat_offsets()  # the layout the composited camera uses
+    along = [belt.along(centre) for centre, _ in drawn]
+    assert np.allclose(along, np.sort(offsets), atol=1e-9)
+    assert [shade for _, shade in drawn] == [i % 2 for i in np.argsort(offsets)]
+    assert np.allclose(np.diff(along), belt.pitch, atol=1e-6)
+    heights = [centre[2] for centre, _ in drawn]
+    assert np.allclose(heights, belt.top - cell.config.belt.slat_thickness / 2)
     if carrier == "box":  # the carrier stays where the belt is
         box = p.getBasePositionAndOrientation(belt.box, physicsClientId=cell.client)[0]
         assert np.allclose(box, np.array(cell.config.belt.pose.xyz) - [0, 0, 0.01], atol=1e-12)
