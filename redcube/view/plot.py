@@ -119,21 +119,21 @@ def _draw(ax: Any, panel: Panel, group: list[Series], end_s: float) -> None:
     if first.levels is not None:
         ax.set_yticks(range(len(first.levels)), first.levels)
         ax.set_ylim(-0.5, len(first.levels) - 0.5)
-    title = panel.title or str(first.ref)
-    refs = ", ".join(str(s.ref) for s in group)
-    if panel.title and len(group) == 1 and first.ref.component is None:
-        title = f"{panel.title} ({refs})"
-    elif panel.title:
-        title = f"{panel.title} ({refs})"
-    if first.labels == ["yaw"] or (first.unit == "deg" and first.kind == "pose"):
-        title += " yaw" if "yaw" not in title else ""
-    ax.set_title(title, fontsize=9, loc="left")
+    ax.set_title(_title(panel, group), fontsize=9, loc="left")
     if first.unit:
         ax.set_ylabel(first.unit, fontsize=9)
     ax.grid(True, axis="y", color="#e6e6e6", linewidth=0.8)
     ax.tick_params(labelsize=8)
     if several:
         ax.legend(fontsize=8, loc="upper right", ncol=min(4, lines), framealpha=0.85)
+
+
+def _title(panel: Panel, group: list[Series]) -> str:
+    """'tip height (c1.x_e.T_0E_c.z)', 'c1.memory.track_p', 'e1_1.y_c.T_0E_c yaw'."""
+    refs = ", ".join(str(s.ref) for s in group)
+    title = f"{panel.title} ({refs})" if panel.title else refs
+    whole_pose_yaw = group[0].kind == "pose" and group[0].ref.component is None
+    return title + (" yaw" if whole_pose_yaw and group[0].labels == ["yaw"] else "")
 
 
 def _shade(ax: Any, summary: TraceSummary, sub: str, colours: dict[str, dict[str, str]]) -> None:

@@ -74,10 +74,6 @@ class Series:
     levels: list[str] | None = None
     source: str = ""  # where the values come from, e.g. "written by e1_1.y_c"
 
-    @property
-    def title(self) -> str:
-        return str(self.ref) + (f" [{self.unit}]" if self.unit else "")
-
 
 @dataclass
 class _Collector:

@@ -11,6 +11,7 @@ import itertools
 import pytest
 
 from redcube.agents.examples import traffic_light as tl
+from redcube.plants import Plant
 from redcube.runtime.engine import Interpreter
 
 
@@ -61,7 +62,7 @@ def test_interlock_never_shows_green_with_another_lamp_nor_nothing(red, amber, g
         assert lit == (red, amber, green)
 
 
-class Crossing:
+class Crossing(Plant):
     """A scripted plant: the button is held in the given intervals; the lamps are logged."""
 
     def __init__(self, presses_ms: list[tuple[int, int]]) -> None:
