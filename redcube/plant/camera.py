@@ -152,17 +152,21 @@ class Camera:
         }
 
 
-SIDE_LOOK_AT = (0.0, 0.15, 0.15)
-SIDE_EYE_OFFSET = (0.9, 1.4, 0.6)
+SIDE_LOOK_AT = (0.08, 0.08, 0.05)
+SIDE_EYE_OFFSET = (1.08, -0.74, 2.31)
+"""From high above the container's side, about 60 degrees up: steep enough to see every
+corner of the container's floor over its walls, so a binned cube stays in sight wherever
+it lies (from 20 degrees up the near wall hid the floor), with the arm and the belt behind."""
+SIDE_FOV_DEG = 30.0
 
 
 def side_projection(width: int, height: int) -> Projection:
-    """The side view's camera: a three-quarter view of the whole cell from beyond the belt's
-    downstream end, 40 degrees of vertical field of view."""
+    """The side view's camera: a three-quarter view of the whole cell from high above the
+    container's side, SIDE_FOV_DEG of vertical field of view."""
     look_at = np.array(SIDE_LOOK_AT)
     eye = look_at + np.array(SIDE_EYE_OFFSET)
     view = list(p.computeViewMatrix(eye.tolist(), look_at.tolist(), (0.0, 0.0, 1.0)))
-    proj = list(p.computeProjectionMatrixFOV(40.0, width / height, 0.05, 5.0))
+    proj = list(p.computeProjectionMatrixFOV(SIDE_FOV_DEG, width / height, 0.05, 5.0))
     return Projection(width, height, view, proj)
 
 

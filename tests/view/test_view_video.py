@@ -1,6 +1,7 @@
 """The video of the shared short run explains itself: its frames carry the time, each
 subsystem's behaviour (the behaviour chip of c1 changes colour from Idle to Pick), the
-score, and r1,1's report drawn on the camera's panel when it reported.
+score, r1,1's report drawn on the camera's panel when it reported, and a side view in
+which a binned cube stays visible inside the container.
 
 Frame k is the camera's frame at t = 40 k ms. In the short scenario (seed 14) the first
 red cube comes into the camera's view at about 2.2 s, is picked until 2.8 s and released
@@ -88,6 +89,44 @@ def test_the_receptors_report_is_drawn_on_the_camera_panel(frames, cell_layout) 
     reported = _yellow(frames[REPORT_FRAME][above_tags, :cam_w])
     nothing = _yellow(frames[IDLE_FRAME][above_tags, :cam_w])
     assert reported > 80 and nothing == 0, (reported, nothing)
+
+
+def _red_in_container(frame: np.ndarray, cell, L) -> int:
+    """Red pixels of the side view inside the container's outline as the side view sees it
+    (the convex hull of its inside's corners, floor and rim)."""
+    import cv2
+
+    from redcube.plant.camera import side_projection
+
+    box = cell.config.container
+    hx, hy = box.inner_size[0] / 2, box.inner_size[1] / 2
+    origin, rotation = np.array(box.pose.xyz), box.pose.rotation()
+    corners = np.array(
+        [
+            origin + rotation @ np.array([sx * hx, sy * hy, z])
+            for sx in (-1, 1)
+            for sy in (-1, 1)
+            for z in (0.0, box.wall_height)
+        ]
+    )
+    projection = side_projection(SIDE_W, SIDE_H)
+    uv = projection.eye_to_pixels(projection.to_eye(corners))
+    hull = cv2.convexHull(np.round(uv).astype(np.int32))
+    mask = np.zeros((SIDE_H, SIDE_W), dtype=np.uint8)
+    cv2.fillPoly(mask, [hull], 1)
+    cam_w = L.camera_size[0]
+    side = frame[BAR_H : BAR_H + SIDE_H, cam_w : cam_w + SIDE_W].astype(int)
+    red = (side[..., 0] > 140) & (side[..., 1] < 80) & (side[..., 2] < 80)
+    return int(np.count_nonzero(red & (mask > 0)))
+
+
+def test_a_binned_cube_stays_visible_in_the_side_view(a1_run, frames, cell_layout) -> None:
+    cell, L = cell_layout
+    cube = next(c for c in a1_run.report["plant"]["cubes"] if c["target"])
+    assert cube["outcome"] == "binned" and cube["t_release_s"] < BINNED_FRAME * 0.04
+    before = _red_in_container(frames[IDLE_FRAME], cell, L)
+    after = _red_in_container(frames[BINNED_FRAME], cell, L)
+    assert before == 0 and after > 40, (before, after)
 
 
 def test_the_score_in_the_bar_counts_the_binned_cube(frames) -> None:
