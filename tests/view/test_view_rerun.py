@@ -31,7 +31,9 @@ def _read(path: Path) -> dict[str, dict]:
         entry["rows"] += chunk.num_rows
         names = batch.schema.names
         if "sim_time" in names:
-            entry["t"] += [t.total_seconds() for t in batch.column("sim_time").to_pylist() if t is not None]
+            entry["t"] += [
+                t.total_seconds() for t in batch.column("sim_time").to_pylist() if t is not None
+            ]
         for name in names:
             if ":" in name:
                 entry["values"][name] += batch.column(name).to_pylist()
