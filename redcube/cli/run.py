@@ -20,11 +20,11 @@ from rich.progress import (
 )
 
 from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, out, print_diagnostics
-from redcube.cli.text import table
 from redcube.errors import SpecError
 from redcube.runtime.engine import Interpreter
 from redcube.runtime.session import RunOptions, run_system
 from redcube.spec.load import check_spec
+from redcube.view.text import table
 
 
 def run(

@@ -8,14 +8,11 @@ from typing import Annotated
 import typer
 
 from redcube.cli.common import EXIT_INVALID, fail, guarded, out, print_diagnostics
-from redcube.cli.text import table
 from redcube.errors import SpecError
-from redcube.runtime.trace import TraceSummary, read_trace
+from redcube.runtime.trace import read_trace
+from redcube.view.timeline import summary_lines
 
 app = typer.Typer(help="Read run traces: timelines, totals and plots.", no_args_is_help=True)
-
-STRIP_WIDTH = 60
-"""Characters of the strip chart drawn for each subsystem's timeline."""
 
 
 @app.command("summary")
@@ -37,130 +34,6 @@ def summary(
         raise typer.Exit(EXIT_INVALID) from None
     for line in summary_lines(data, segments):
         out.print(line, markup=False)
-
-
-def summary_lines(data: TraceSummary, segments: int = 12) -> list[str]:
-    """What `trace summary` prints: a heading, the totals table, the timelines."""
-    header, end = data.header, data.end
-    lines = [
-        f"trace of {header.get('spec')} (seed {header.get('seed')}"
-        + (f", plant {header['plant']}" if header.get("plant") else "")
-        + f"): {data.last_ms / 1000:.3f} s simulated, "
-        + (f"ended by {end.get('reason')}" if end else "cut short (no end record)")
-    ]
-    if end and end.get("message"):
-        lines.append(f"  {end['message']}")
-    subs = sorted(s for s, t in data.timelines.items() if t)
-    if not subs:
-        return [*lines, "no steps in the trace"]
-    lines += ["", *_totals_table(data, subs), ""]
-    lines.append(
-        "timelines: consecutive steps in one behaviour are one span; ×n = selected n times in a row"
-    )
-    lines += _strips(data, subs)
-    pad = max(len(s) for s in subs) + 1
-    for sub in subs:
-        timeline = data.timelines[sub]
-        shown = timeline if segments == 0 else timeline[:segments]
-        spans = [
-            f"{s.behaviour}{f' ×{s.entries}' if s.entries > 1 else ''} "
-            f"{s.start_ms / 1000:.3f}–{s.end_ms / 1000:.3f} s"
-            for s in shown
-        ]
-        if len(shown) < len(timeline):
-            spans.append(f"… {len(timeline) - len(shown)} more (--segments 0 lists all)")
-        lines += _wrapped(f"{sub}:".ljust(pad), spans)
-    return lines
-
-
-def _totals_table(data: TraceSummary, subs: list[str]) -> list[str]:
-    heads = (
-        "subsystem",
-        "period",
-        "steps",
-        "behaviour",
-        "entries",
-        "spans",
-        "steps in it",
-        "time s",
-        "share",
-    )
-    rows: list[tuple[str, ...]] = []
-    total_ms = max(data.last_ms, 1)
-    for sub in subs:
-        for i, (name, t) in enumerate(data.behaviours.get(sub, {}).items()):
-            first = i == 0
-            rows.append(
-                (
-                    sub if first else "",
-                    f"{data.period_ms(sub)} ms" if first else "",
-                    str(data.steps[sub]) if first else "",
-                    name,
-                    str(t.entries),
-                    str(t.spans),
-                    str(t.steps),
-                    f"{t.time_ms / 1000:.3f}",
-                    f"{100 * t.time_ms / total_ms:.1f} %",
-                )
-            )
-    return table(heads, rows, right=(1, 2, 4, 5, 6, 7, 8))
-
-
-def _letters(names: list[str]) -> dict[str, str]:
-    """One character per behaviour for the strip chart: its initial when free."""
-    taken: dict[str, str] = {}
-    for name in names:
-        for c in (*name.upper(), *name.lower(), *"0123456789"):
-            if c.isalnum() and c not in taken.values():
-                taken[name] = c
-                break
-        else:
-            taken[name] = "?"
-    return taken
-
-
-def _strips(data: TraceSummary, subs: list[str]) -> list[str]:
-    """A strip chart per subsystem: each character is the behaviour active longest in its
-    1/STRIP_WIDTH of the run, or `*` where three or more spans share it (the subsystem
-    switches faster than the chart can show)."""
-    total = max(data.last_ms, 1)
-    width = STRIP_WIDTH
-    pad = max(len(s) for s in subs) + 1
-    lines = [" " * pad + f"0 s{f'{total / 1000:g} s':>{width - 3}}"]
-    for sub in subs:
-        names = list(data.behaviours.get(sub, {}))
-        letters = _letters(names)
-        cells: list[dict[str, float]] = [{} for _ in range(width)]
-        spans = [0] * width
-        for span in data.timelines[sub]:
-            first = span.start_ms * width // total
-            last = min(width - 1, max(first, (span.end_ms - 1) * width // total))
-            for i in range(first, last + 1):
-                lo, hi = i * total / width, (i + 1) * total / width
-                overlap = min(hi, span.end_ms) - max(lo, span.start_ms)
-                if overlap > 0:
-                    cells[i][span.behaviour] = cells[i].get(span.behaviour, 0) + overlap
-                    spans[i] += 1
-        strip = "".join(
-            "*" if n >= 3 else letters[max(c, key=c.__getitem__)] if c else " "
-            for c, n in zip(cells, spans, strict=True)
-        )
-        legend = ", ".join(f"{letters[n]} {n}" for n in names)
-        lines.append(f"{sub:<{pad}}{strip}  {legend}" + (", * several" if "*" in strip else ""))
-    return lines
-
-
-def _wrapped(head: str, items: list[str], width: int = 100) -> list[str]:
-    """`head` and the items separated by │, wrapped under the first item."""
-    lines: list[str] = []
-    line = ""
-    for item in items:
-        if line and len(head) + len(line) + 3 + len(item) > width:
-            lines.append(line)
-            line = ""
-        line += (" │ " if line else "") + item
-    lines.append(line)
-    return [(head if i == 0 else " " * len(head)) + " " + text for i, text in enumerate(lines)]
 
 
 @app.command("plot")
@@ -197,8 +70,10 @@ def plot(
             f"{target}: cannot write a plot as '{target.suffix or 'no suffix'}'; "
             f"name a .png, .svg or .pdf file"
         )
-    if not target.resolve().parent.is_dir():
-        raise fail(f"{target}: folder {target.resolve().parent} does not exist")
+    try:  # a missing folder is made, as `redcube run` and `redcube docs` make theirs
+        target.resolve().parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise fail(f"{target}: cannot write the plot: {exc.strerror or exc}") from None
     try:
         panels = (
             [Panel(tuple(parse_ref(p) for p in f.split(",") if p.strip())) for f in fields]

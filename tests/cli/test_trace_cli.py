@@ -230,18 +230,22 @@ def test_bad_field_names_are_refused_with_did_you_mean(
 
 @pytest.mark.parametrize(
     ("out", "expected"),
-    [
-        ("plot.txt", "name a .png, .svg or .pdf file"),
-        ("missing/plot.png", "does not exist"),
-    ],
+    [("plot.txt", "name a .png, .svg or .pdf file"), ("file/plot.png", "cannot write the plot")],
 )
 def test_plot_output_paths_are_checked_first(
     traffic_trace: Path, tmp_path: Path, out: str, expected: str
 ) -> None:
+    (tmp_path / "file").write_text("")
     result = CliRunner().invoke(
         app, ["trace", "plot", str(traffic_trace), "-o", str(tmp_path / out)]
     )
     assert result.exit_code == 1 and expected in result.output, result.output
+
+
+def test_a_missing_output_folder_is_made(traffic_trace: Path, tmp_path: Path) -> None:
+    out = tmp_path / "new" / "deeper" / "plot.svg"
+    result = CliRunner().invoke(app, ["trace", "plot", str(traffic_trace), "-o", str(out)])
+    assert result.exit_code == 0 and out.is_file(), result.output
 
 
 def test_plot_of_an_old_trace_needs_named_fields(tmp_path: Path) -> None:
