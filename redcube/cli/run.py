@@ -45,7 +45,12 @@ def run(
         Path | None, typer.Option("--trace", help="Write the JSON Lines trace here.")
     ] = None,
     video: Annotated[
-        Path | None, typer.Option("--video", help="Write an MP4 of the camera and a side view.")
+        Path | None,
+        typer.Option(
+            "--video",
+            help="Write an MP4: the camera with what its receptor reported, a side view, "
+            "the time, each subsystem's behaviour and the score.",
+        ),
     ] = None,
     rerun: Annotated[
         Path | None,
@@ -67,7 +72,8 @@ def run(
         bool, typer.Option("--gui", help="Show the PyBullet window (needs a display).")
     ] = False,
     quiet: Annotated[
-        bool, typer.Option("--quiet", "-q", help="No progress bar and no summary.")
+        bool,
+        typer.Option("--quiet", "-q", help="No progress, no summary, no list of what was written."),
     ] = False,
     debug: Annotated[
         bool, typer.Option("--debug", help="Check every block's results against its contract.")
