@@ -4,11 +4,13 @@ Runs one campaign (by default the reference agent on the short scenario, 8 seeds
 simulated seconds each) once per worker count, each into a fresh folder, exactly as
 `redcube sweep SPEC --scenario F --seeds 1-8 --duration 10 --jobs N --out DIR` does (plots
 left out: they are the same work whatever N), and prints per worker count: the campaign's
-wall time, the sum of the jobs' own times, the speed-up over 1 worker and the efficiency
-(speed-up / workers); then what starting a worker costs: the time from spawning the
-process to its being ready for a job (Python, redcube, the interpreter), and what a job
-spends around its run (building the variant, starting the plant) on its worker's first
-job and on later ones.
+wall time, the sum of the jobs' own times, the CPU time of its workers, the speed-up over 1
+worker and the efficiency (speed-up / workers); then what starting a worker costs: the
+time from spawning the process to its being ready for a job (Python, redcube, the
+interpreter), and what a job spends around its run (building the variant, starting the
+plant) on its worker's first job and on later ones. The CPU time hardly depends on what
+else the machine is doing, so the difference between the rows is the cost of the extra
+workers even on a busy machine, where the wall times cannot show a speed-up.
 
 Run: python benchmarks/sweep.py [--spec F] [--scenario F] [--seeds 1-8] [--duration 10]
      [--jobs 1,2]
@@ -18,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import sys
 import tempfile
@@ -36,9 +39,12 @@ ROOT = Path(__file__).resolve().parent.parent
 def campaign(request: CampaignRequest, workers: int, folder: Path) -> dict:
     plan = make_plan(request)
     store = prepare(folder)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     result = run_sweep(plan, store, LocalBackend(workers=workers, log_dir=store.logs))
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     summary = summarise(store)
     assert summary is not None
     reports = summary.reports
@@ -52,6 +58,7 @@ def campaign(request: CampaignRequest, workers: int, folder: Path) -> dict:
     return {
         "workers": workers,
         "wall_s": wall,
+        "cpu_s": cpu,
         "jobs": len(reports),
         "failed": result.failed,
         "job_s": sum(j["elapsed_s"] for j in jobs),
@@ -89,11 +96,15 @@ def main() -> int:
         f"campaign: {Path(args.spec).name} on {Path(args.scenario).name}, seeds {args.seeds}, "
         f"{args.duration:g} s simulated per job; {os.cpu_count()} cores"
     )
-    print(f"{'workers':>7} {'wall s':>8} {'sum of jobs s':>13} {'speed-up':>8} {'efficiency':>10}")
+    print(
+        f"{'workers':>7} {'wall s':>8} {'sum of jobs s':>13} {'workers cpu s':>13} "
+        f"{'speed-up':>8} {'efficiency':>10}"
+    )
     for r in results:
         speedup = base["wall_s"] * base["workers"] / r["wall_s"]
         print(
-            f"{r['workers']:>7} {r['wall_s']:>8.1f} {r['job_s']:>13.1f} {speedup:>8.2f} "
+            f"{r['workers']:>7} {r['wall_s']:>8.1f} {r['job_s']:>13.1f} {r['cpu_s']:>13.1f} "
+            f"{speedup:>8.2f} "
             f"{speedup / r['workers']:>10.2f}"
         )
     if len(results) > 1:
