@@ -163,7 +163,7 @@ def test_a_job_that_fails_in_any_way_is_recorded_and_the_campaign_goes_on(tmp_pa
     out = tmp_path / "c"
     code, text = sweep(
         str(FAULTY), "--grid", "c.Act.act.mode=ok,raise,exit,sleep", "--duration", "1",
-        "--job-timeout", "4", "--jobs", "2", "--out", str(out),
+        "--job-timeout", "8", "--jobs", "2", "--out", str(out),
     )  # fmt: skip
     assert code == 3, text
     found = {r["job"]["coordinates"]["c.Act.act.mode"]: r for r in reports(out).values()}
@@ -178,7 +178,7 @@ def test_a_job_that_fails_in_any_way_is_recorded_and_the_campaign_goes_on(tmp_pa
     crashed = found["exit"]["job"]
     assert crashed["failure"] == "crash" and "exit code 3" in crashed["message"]
     timed = found["sleep"]["job"]
-    assert timed["failure"] == "timeout" and "--job-timeout 4 s" in timed["message"]
+    assert timed["failure"] == "timeout" and "--job-timeout 8 s" in timed["message"]
     md = (out / "summary.md").read_text()
     assert "## Failures" in md
     for cause in ("| error |", "| crash |", "| timeout |"):

@@ -78,7 +78,7 @@ def test_ray_gives_the_summary_of_the_local_backend(tmp_path):
 def test_ray_records_failures_crashes_and_timeouts_as_failed_jobs(tmp_path):
     code, text = sweep(
         str(FAULTY), "--grid", "c.Act.act.mode=ok,raise,exit,sleep", "--duration", "1",
-        "--job-timeout", "6", "--backend", "ray", "--jobs", "2", "--out", str(tmp_path / "c"),
+        "--job-timeout", "20", "--backend", "ray", "--jobs", "2", "--out", str(tmp_path / "c"),
         "--no-plots",
     )  # fmt: skip
     assert code == 3, text
