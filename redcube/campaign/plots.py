@@ -358,22 +358,28 @@ def plant_figures_plot(gs: Sequence[Group], folder: Path, many: bool) -> list[Pa
     return _save(fig, folder, "plant_figures")
 
 
+UNITS = (
+    ("_kwh", "kWh"),
+    ("_degc", "°C"),
+    ("_mps", "m/s"),
+    ("_mm", "mm"),
+    ("_ms", "ms"),
+    ("_m", "m"),
+    ("_s", "s"),
+    ("_w", "W"),
+    ("_j", "J"),
+)
+"""Name suffixes of the plants' figures and their units."""
+
+
 def _unit(key: str) -> str:
-    """The unit a figure's name ends with (time_in_band_s → s), as the plants name them."""
+    """A figure's axis label with the unit its name (or its parent's) ends with, as the
+    plants name their figures: time_in_band_s → s, temp_degc.max → °C."""
     last = key.split(".")[-1]
-    for suffix, unit in (
-        ("_kwh", "kWh"),
-        ("_degc", "°C"),
-        ("_mps", "m/s"),
-        ("_mm", "mm"),
-        ("_ms", "ms"),
-        ("_m", "m"),
-        ("_s", "s"),
-        ("_w", "W"),
-        ("_j", "J"),
-    ):
-        if last.endswith(suffix):
-            return f"{last} ({unit})"
+    for segment in reversed(key.split(".")):
+        for suffix, unit in UNITS:
+            if segment.endswith(suffix):
+                return f"{last} ({unit})"
     return last
 
 

@@ -136,7 +136,7 @@ def test_every_option_is_documented():
 
 def test_every_image_of_the_page_exists():
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", DOC.read_text(encoding="utf-8"))
-    assert len(images) == 5
+    assert len(images) == 6
     for image in images:
         path = DOC.parent / image
         assert path.is_file() and path.stat().st_size > 10_000, image
