@@ -8,6 +8,7 @@ quickly and in bounded memory.
 
 from __future__ import annotations
 
+import codecs
 import difflib
 import json
 import re
@@ -439,7 +440,10 @@ def load_yaml(path: str | Path, *, what: str = "spec") -> LocatedDoc:
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        lines = LINE_BREAK.split(raw[: exc.start].decode("utf-8-sig"))
+        # The decoder counts from after a byte-order mark; the text before the bad byte is
+        # valid UTF-8 then, and its lines and characters give the place.
+        bom = len(codecs.BOM_UTF8) if raw.startswith(codecs.BOM_UTF8) else 0
+        lines = LINE_BREAK.split(raw[bom : bom + exc.start].decode("utf-8", errors="replace"))
         line, col = len(lines), len(lines[-1]) + 1
         raise SpecError(
             [Diagnostic(Location(name, line, col), "file is not UTF-8 text (binary?)")]

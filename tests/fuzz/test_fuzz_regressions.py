@@ -122,3 +122,14 @@ def test_a_valid_spec_with_long_names_is_drawn_and_described(tmp_path: Path) -> 
     text = (tmp_path / "x.md").read_text()
     fsm = next(f for f in files if f.startswith("fsm_"))
     assert f"x_figures/{fsm}" in text and (tmp_path / "x_figures" / fsm).is_file()
+
+
+def test_a_bad_byte_after_a_byte_order_mark_is_located(tmp_path: Path) -> None:
+    """The decoder counts from after the BOM: the text before the bad byte was cut 3 bytes
+    short, in the middle of a character, and decoding it raised UnicodeDecodeError."""
+    path = tmp_path / "spec.yaml"
+    for prefix in (b"\xef\xbb\xbf", b""):
+        path.write_bytes(prefix + "redcube: 1\nname: ééé".encode() + b"\xff\n")
+        (d,) = check_spec(path).diagnostics
+        assert (d.location.line, d.location.col) == (2, 10), d
+        assert d.message == "file is not UTF-8 text (binary?)"
