@@ -254,6 +254,7 @@ class ConveyorCell:
                     self.config.container,
                     self._background,
                     self._hidden,
+                    arm=self.arm.body,
                 )
                 self._side_views[(width, height)] = side
             return side.frame()

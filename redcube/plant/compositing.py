@@ -43,7 +43,7 @@ full (docs/plant.md, "The camera").
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,6 +72,9 @@ WINDOW_COST_PX = 6000
 """Two windows are drawn as one when that adds fewer pixels than this: a window costs
 about as much as filling this many pixels of a cleared buffer."""
 PHASES = 3
+ARM_STILL_M = 1e-4
+"""The side view draws the arm again when a link has moved by more than this (m, or rad of
+quaternion): a fortieth of one of its pixels."""
 Visual = tuple[int, int, int, tuple[float, ...]]
 """A visual shape as (body, link, shape index or -1 for all of the link's, colour)."""
 
@@ -345,10 +348,11 @@ class Foreground:
         ]
         return [b for b in ids if b not in self.background]
 
-    def windows(self) -> list[Rect]:
-        """Windows of the image that hold every foreground pixel, few and small."""
+    def windows(self, bodies: list[int] | None = None) -> list[Rect]:
+        """Windows of the image that hold every foreground pixel (of `bodies`, by default
+        all), few and small."""
         rects: list[Rect] = []
-        for body in self.bodies():
+        for body in self.bodies() if bodies is None else bodies:
             rects += self.body_windows(body)
         return merge_windows(rects)
 
@@ -370,13 +374,16 @@ class Foreground:
         eye = m.to_eye(world)
         return m.box_rects(eye.min(axis=1), eye.max(axis=1), WINDOW_MARGIN_PX)
 
-    def draw(self, windows: list[Rect]) -> list[tuple[Rect, np.ndarray, np.ndarray]]:
-        """Each window rendered with the background hidden: (window, rgb, depth)."""
+    def draw(
+        self, windows: list[Rect], also_hidden: Sequence[Visual] = ()
+    ) -> list[tuple[Rect, np.ndarray, np.ndarray]]:
+        """Each window rendered with the background (and `also_hidden`) hidden: (window,
+        rgb, depth)."""
         c, m = self.client, self.m
         out: list[tuple[Rect, np.ndarray, np.ndarray]] = []
         if not windows:
             return out
-        shown = self.hidden()
+        shown = [*self.hidden(), *also_hidden]
         for body, link in {(body, link) for body, link, _, _ in shown}:
             p.changeVisualShape(body, link, rgbaColor=(1.0, 1.0, 1.0, 0.0), physicsClientId=c)
         try:
@@ -551,8 +558,9 @@ class SideView:
     the same way as the camera's but not exact: the floor, the container and the belt are
     drawn once, the belt's stripes are moved by the distance along the belt that each of its
     pixels shows (from the depth of that picture), and the arm and the cubes are rendered in
-    windows. What it leaves out: the ends of the ring move by up to half a slat as slats
-    wrap around; here they stay where the belt's ends are."""
+    windows, the arm again only when it has moved (`ARM_STILL_M`). What it leaves out: the
+    ends of the ring move by up to half a slat as slats wrap around; here they stay where
+    the belt's ends are."""
 
     def __init__(
         self,
@@ -562,9 +570,12 @@ class SideView:
         container: ContainerConfig,
         background: list[int],
         hidden: Callable[[], list[Visual]],
+        arm: int | None = None,
     ) -> None:
         self.m = projection
         self.belt = belt
+        self.arm = arm
+        self._arm: tuple[np.ndarray, list[tuple[Rect, np.ndarray, np.ndarray]]] | None = None
         self.rgb, self.depth = _pictures(
             projection, belt.cfg, container, belt.count, floor=True, exact=False
         )
@@ -600,8 +611,37 @@ class SideView:
         image.reshape(-1, 3)[self._index] = flat_rgb[which, self._index]
         depth = self.depth[0].copy()
         depth.reshape(-1)[self._index] = self.depth.reshape(3, -1)[which, self._index]
-        for rect, rgb, fg_depth in self.foreground.draw(self.foreground.windows()):
-            u0, v0, u1, v1 = rect
-            near = fg_depth <= depth[v0:v1, u0:u1]
+        fg = self.foreground
+        others = fg.bodies()
+        if self.arm is not None and self.arm in others:
+            others.remove(self.arm)
+            layers = [*self._arm_layer(others), *fg.draw(fg.windows(others))]
+        else:
+            layers = fg.draw(fg.windows(others))
+        for (u0, v0, u1, v1), rgb, fg_depth in layers:  # the arm first: then what is nearer
+            region = depth[v0:v1, u0:u1]
+            near = fg_depth <= region
             np.copyto(image[v0:v1, u0:u1], rgb, where=near[:, :, None])
+            np.copyto(region, fg_depth, where=near)
         return image
+
+    def _arm_layer(self, others: list[int]) -> list[tuple[Rect, np.ndarray, np.ndarray]]:
+        """The arm alone, rendered again only when it has moved by more than ARM_STILL_M
+        (between picks it holds still: most of a run). The other bodies' windows are drawn
+        with the arm in them, so the arm is always right where they are."""
+        c, arm = self.foreground.client, self.arm
+        assert arm is not None
+        links = list(range(p.getNumJoints(arm, physicsClientId=c)))
+        states = p.getLinkStates(arm, links, physicsClientId=c) if links else ()
+        pose = np.array([v for s in states for v in (*s[4], *s[5])], dtype=float)
+        if self._arm is not None and np.abs(self._arm[0] - pose).max() < ARM_STILL_M:
+            return self._arm[1]
+        hide = []
+        for body in others:
+            count: dict[int, int] = {}
+            for shape in p.getVisualShapeData(body, physicsClientId=c):
+                k = count[shape[1]] = count.get(shape[1], -1) + 1
+                hide.append((body, shape[1], k, tuple(shape[7])))
+        layer = self.foreground.draw(self.foreground.windows([arm]), also_hidden=hide)
+        self._arm = (pose, [(rect, rgb.copy(), depth.copy()) for rect, rgb, depth in layer])
+        return self._arm[1]

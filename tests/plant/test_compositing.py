@@ -264,3 +264,84 @@ def test_the_default_pose_is_valid_for_compositing(make_cell) -> None:
     cell = make_cell(Scenario.model_validate({"duration_s": 0.001}))
     assert compositing_problem(cell.config.belt, cell.camera.projection) is None
     assert cell.summary()["camera"]["render"] == "composited"
+
+
+CONTAINER_VIEW = {"xyz": (0.30, 0.40, 0.75), "rpy": (math.pi, 0.45, math.pi / 2)}
+"""Above the belt's downstream end, tilted 26 degrees toward the container: the container,
+the belt's end (where slats leave and come back) and the arm's base are in view."""
+
+
+class _Stopping:
+    """A belt drive that slows down, stands still, then starts again."""
+
+    def __init__(self, speeds: list[float]) -> None:
+        self.speeds = speeds
+        self.value = speeds[0]
+
+    def advance(self, dt: float) -> float:
+        self.value = self.speeds.pop(0) if self.speeds else self.value
+        return self.value
+
+
+def test_a_cube_falling_into_the_container_on_a_stopping_belt_odd_image_size(make_cell):
+    """A pose that sees the container, an image of 333 x 250, a cube dropped into the
+    container from above (in the air, then behind its walls), the belt stopping."""
+    camera = {"width": 333, "height": 250, "pose": CONTAINER_VIEW}
+    scenario = Scenario.model_validate(
+        {"duration_s": 0.001, "cubes": {"sizes_m": (0.05,), "colors": (RED,)}}
+    )
+    cells = [
+        make_cell(scenario, CellConfig.model_validate({"camera": {**camera, "render": mode}}))
+        for mode in ("composited", "full")
+    ]
+    assert cells[0].camera.render_mode == "composited"
+    speeds = [*np.linspace(0.08, 0.0, 200), *[0.0] * 600, *np.linspace(0.0, 0.06, 300)]
+    for cell in cells:
+        cell.speed = _Stopping(list(speeds))
+        for _ in range(100):
+            cell.step()
+        body = cell.scorer.body_of(0)
+        p.resetBasePositionAndOrientation(  # 0.25 m above the container's floor
+            body,
+            (0.30, -0.12, 0.25),
+            p.getQuaternionFromEuler((0.3, 0.2, 0.5)),
+            physicsClientId=cell.client,
+        )
+    differing, cube_pixels = [], 0
+    for tick in range(1400):
+        for cell in cells:
+            cell.step()
+        if tick % 40 == 0:
+            composited, full = (cell.camera.frame() for cell in cells)
+            differing.append(int(np.any(composited != full, axis=2).sum()))
+            cube_pixels += int(RedRange().mask(full).sum() // 255)
+    assert max(differing) <= MAX_DIFFERING_PIXELS
+    assert cube_pixels > 0  # the cube was in view
+    assert cells[0].camera._compositor.picture.belt_pixels > 10_000  # and the belt
+    assert cells[0].cubes[0].outcome == "binned"  # it came to rest in the container
+    assert cells[0].belt.travel == cells[1].belt.travel
+
+
+def test_the_side_view_is_composited_close_to_the_whole_render(make_cell) -> None:
+    scenario = Scenario.model_validate({"cubes": {"spacing_m": (0.15, 0.2)}})
+    cells = [
+        make_cell(scenario, CellConfig.model_validate({"camera": {"render": mode}}))
+        for mode in ("composited", "full")
+    ]
+    rng = np.random.default_rng(1)
+    home = np.array(cells[0].config.arm.home_q)
+    previous = None
+    for _ in range(4):
+        q = home + rng.normal(0.0, 0.3, 6)
+        views = []
+        for cell in cells:
+            for _ in range(700):
+                cell.step()
+            for joint, angle in zip(cell.arm.joints, q, strict=True):
+                p.resetJointState(cell.arm.body, joint, float(angle), physicsClientId=cell.client)
+            views.append(cell.render_side_view(240, 180))
+        assert views[0].shape == (180, 240, 3)
+        assert np.any(views[0] != views[1], axis=2).mean() < 0.01  # for a person's eyes
+        if previous is not None:
+            assert not np.array_equal(previous, views[0])  # the belt, cubes and arm move
+        previous = views[0]
