@@ -29,9 +29,10 @@ where the slats are. So the camera:
 A window is rendered with an off-axis projection (`Projection.window`) whose pixels sample
 exactly the points the whole image's pixels sample; the renderer's single-precision
 arithmetic then differs from the whole frame's by an ulp, so a pixel whose centre lies
-within about 1e-4 px of an object's edge can come out on the other side. When a slat's edge
-passes within `TIE_PX` of the sampling points of a belt row (a whole row would otherwise be
-at stake), the frame is rendered in full instead.
+within about 1e-4 px of an object's edge can come out on the other side. The belt's own
+pixels decide the same way: where a slat's edge passes within `TIE_PX` of the sampling
+points of more than `MAX_TIE_PIXELS` belt pixels (any belt row of the default camera), the
+frame is rendered in full instead.
 
 It holds when the camera sees only the slats' top faces: it is above the belt's top,
 between the belt's ends (by half a pitch: the ends of the ring move as slats wrap) and
