@@ -196,7 +196,7 @@ def _counterexample(
         values.append(row)
     ticks, behaviours, sensed = [], [], []
     for rec in records:
-        ticks.append(m.eval(rec.tick, True).as_long())  # type: ignore[union-attr]
+        ticks.append(m.evaluate(rec.tick, True).as_long())  # type: ignore[union-attr]
         behaviours.append(
             {sub: vocab.read(m, term, model.btype[sub]) for sub, term in rec.behaviour.items()}
         )

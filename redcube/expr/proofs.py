@@ -295,7 +295,7 @@ def check_selection(prover: Prover, conditions: Sequence[Node]) -> Selection:
             verdict.overlap = found
         elif found is not None:
             situation, model = prover.situation([several], conditions, found)
-            holding = [i for i, f in enumerate(formulas) if z3.is_true(model.eval(f, True))]
+            holding = [i for i, f in enumerate(formulas) if z3.is_true(model.evaluate(f, True))]
             verdict.overlap = (situation, holding)
     none = z3.Not(z3.Or(*formulas))
     found = prover.check(none)

@@ -111,7 +111,7 @@ class Vocabulary:
 
     def read(self, model: z3.ModelRef, term: z3.ExprRef, vtype: ValueType) -> Any:
         """The Python value of `term` in `model`: bool, int, Fraction or an enum value."""
-        v = model.eval(term, model_completion=True)
+        v = model.evaluate(term, model_completion=True)
         if vtype.kind == "bool":
             return z3.is_true(v)
         if vtype.kind == "int":
