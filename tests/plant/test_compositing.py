@@ -345,3 +345,24 @@ def test_the_side_view_is_composited_close_to_the_whole_render(make_cell) -> Non
         if previous is not None:
             assert not np.array_equal(previous, views[0])  # the belt, cubes and arm move
         previous = views[0]
+
+
+def test_with_a_gui_window_frames_are_whole_and_the_drawn_slats_follow_every_step(make_cell):
+    """What ConveyorCell(gui=True) sets up, in a headless client: the camera renders in
+    full (saying why, once) and the box carrier's drawn slats are placed at every step."""
+    from redcube.plant.belt import Belt
+    from redcube.plant.camera import Camera
+
+    cell = make_cell(Scenario.model_validate({"duration_s": 0.001}))
+    camera = Camera(cell.client, cell.config.camera, cell.scenario.camera, np.random.default_rng(0))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        camera.composite(cell.belt, cell.config.container, cell._background, cell._hidden, gui=True)
+    assert camera.render_mode == "full" and "GUI" in camera.why_full
+    assert len([w for w in caught if "GUI" in str(w.message)]) == 1
+    belt = Belt(cell.client, cell.config.belt, follow_slats=True)
+    belt.set_speed(0.1)
+    for _ in range(30):
+        belt.advance(0.001)
+        drawn = [belt.along(centre) for centre, _ in belt.drawn_slats()]
+        assert np.allclose(drawn, np.sort(belt.slat_offsets()), atol=1e-9)
