@@ -163,7 +163,7 @@ def _convert(node: ast.AST, cols: _Cols) -> Node:
         if isinstance(node.op, ast.Not):
             return Not(col, _convert(node.operand, cols))
         if isinstance(node.op, ast.USub) and _is_number(node.operand):
-            return Const(col, -node.operand.value)  # type: ignore[attr-defined]
+            return _number(-node.operand.value, col)  # type: ignore[attr-defined]
         raise ExprError("only 'not' and a minus sign before a number are allowed here", col)
     if isinstance(node, ast.Compare):
         return _compare(node, col, cols)
@@ -179,22 +179,27 @@ def _convert(node: ast.AST, cols: _Cols) -> Node:
         return Name(col, node.value.id, node.attr)
     if isinstance(node, ast.Constant):
         value = node.value
-        if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 2**63:
-            raise ExprError(
-                "integer out of range: a number in a condition is below 2^63 in size", col
-            )
-        if isinstance(value, float) and not math.isfinite(value):
-            raise ExprError(
-                "number out of range: a number in a condition must be finite",
-                col,
-                hint="the largest float is about 1.8e308",
-            )
-        if isinstance(value, (bool, int, float, str)) and value is not Ellipsis:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return _number(value, col)
+        if isinstance(value, (bool, str)):
             return Const(col, value)
         raise ExprError(f"constant {node.value!r} is not allowed", col)
     if isinstance(node, ast.Call):
         return _call(node, col)
     raise ExprError(_describe(node) + " is not allowed in a condition", col, hint=_ALLOWED)
+
+
+def _number(value: int | float, col: int) -> Const:
+    """A number of a condition, refused when out of range (as YAML's numbers are)."""
+    if isinstance(value, int) and abs(value) >= 2**63:
+        raise ExprError("integer out of range: a number in a condition is below 2^63 in size", col)
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ExprError(
+            "number out of range: a number in a condition must be finite",
+            col,
+            hint="the largest float is about 1.8e308",
+        )
+    return Const(col, value)
 
 
 _ALLOWED = (

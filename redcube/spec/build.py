@@ -261,7 +261,9 @@ class Builder:
     def assumptions(self) -> dict[str, ir.Assumption]:
         out = {}
         for name, a in self.model.assumptions.items():
-            self.finite(("assumptions", name, "value"), a.value)
+            where = ("assumptions", name, "value")
+            if self.finite(where, a.value) and abs(a.value) > 1e9:
+                self.error(where, f"value: {a.value:g} is out of range (at most 1e9 in size)")
             for i, sub in enumerate(a.travel_per_step):
                 if sub not in self.periods:
                     self.error(
@@ -376,6 +378,14 @@ class Builder:
         outputs = {b: self.buffer(agent, name, b, "out", path + ("outputs", b)) for b in s.outputs}
         inputs = {k: v for k, v in inputs.items() if v is not None}
         outputs = {k: v for k, v in outputs.items() if v is not None}
+        for builtin in sorted(set(memory) & {"t", "steps"}):
+            self.error(
+                path + ("memory", builtin),
+                f"'{builtin}' is a built-in name of conditions and blocks "
+                f"({'the time' if builtin == 't' else 'the steps of the active behaviour'})",
+                hint="give the memory field another name",
+                key=True,
+            )
         clash = set(memory) & (set(inputs) | set(outputs))
         for c in sorted(clash):
             self.error(

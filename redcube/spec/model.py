@@ -188,7 +188,7 @@ class PlantModel(_Strict):
 
 
 class AssumptionModel(_Strict):
-    value: float
+    value: float = Field(description="the figure (finite, |value| at most 1e9)")
     unit: str | None = None
     meaning: str | None = None
     travel_per_step: list[Ident] = Field(
