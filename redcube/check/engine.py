@@ -188,7 +188,7 @@ def _counterexample(
     for st in states:
         row = {}
         for ref in refs:
-            term = _state_term(ref, st, model)
+            term = model.state_term(ref, st)
             vt = model.btype[ref.name] if ref.kind == "active" else ref.vtype
             if ref.kind == "steps":
                 vt = ref.vtype
@@ -207,22 +207,6 @@ def _counterexample(
             }
         )
     return Counterexample(model.base, ticks, behaviours, sensed, values)
-
-
-def _state_term(ref: Ref, st: State, model: SystemModel) -> z3.ExprRef:
-    if ref.kind == "memory":
-        sub, _, name = ref.name.partition(".")
-        return st[("mem", sub, name)]
-    if ref.kind == "input":
-        sub, _, buf = ref.name.partition(".")
-        return st[("inp", sub, buf, ref.field)]
-    if ref.kind == "device":
-        return st[("dev", ref.name, ref.field)]
-    if ref.kind == "active":
-        return st[("act", ref.name)]
-    if ref.kind == "steps":
-        return st[("steps", ref.name)]
-    return z3.ToReal(st[("tick",)]) * z3.RealVal(model.base, model.vocab.ctx) / 1000
 
 
 def table(cex: Counterexample, subsystems: list[str]) -> list[list[str]]:

@@ -410,25 +410,27 @@ class SystemModel:
 
         return encode(node, self.vocab, resolve, lambda buf: mid[("fresh", s.name, buf)])
 
+    def state_term(self, ref: Any, st: State) -> z3.ExprRef:
+        """The term of state `st` that a property's name (a bound Ref) stands for."""
+        if ref.kind == "memory":
+            sub, _, name = ref.name.partition(".")
+            return st[("mem", sub, name)]
+        if ref.kind == "input":
+            sub, _, buf = ref.name.partition(".")
+            return st[("inp", sub, buf, ref.field)]
+        if ref.kind == "device":
+            return st[("dev", ref.name, ref.field)]
+        if ref.kind == "active":
+            return st[("act", ref.name)]
+        if ref.kind == "steps":
+            return st[("steps", ref.name)]
+        return z3.ToReal(st[("tick",)]) * z3.RealVal(Fraction(self.base, 1000), self.vocab.ctx)
+
     def property_term(self, node: Node, st: State) -> z3.BoolRef:
         """A property (redcube.check.props) in the state `st`."""
-        base = z3.RealVal(Fraction(self.base, 1000), self.vocab.ctx)
 
         def resolve(var: Var) -> z3.ExprRef:
-            ref = var.ref
-            if ref.kind == "memory":
-                sub, _, name = ref.name.partition(".")
-                return st[("mem", sub, name)]
-            if ref.kind == "input":
-                sub, _, buf = ref.name.partition(".")
-                return st[("inp", sub, buf, ref.field)]
-            if ref.kind == "device":
-                return st[("dev", ref.name, ref.field)]
-            if ref.kind == "active":
-                return st[("act", ref.name)]
-            if ref.kind == "steps":
-                return st[("steps", ref.name)]
-            return z3.ToReal(st[("tick",)]) * base
+            return self.state_term(var.ref, st)
 
         def resolve_new(name: str) -> z3.BoolRef:
             sub, _, buf = name.partition(".")
