@@ -32,7 +32,10 @@ class Field:
 
 @dataclass(frozen=True)
 class Buffer:
-    """An input or output buffer; `peer` is a subsystem or device name of the same agent."""
+    """An input or output buffer. `peer` is the peer subsystem's name in its agent, or a
+    device's name; `peer_agent` is the peer subsystem's agent (None for a device: devices
+    belong to the system) and `peer_key` the peer subsystem's key in the system
+    (`Subsystem.key`), the name a run speaks of it by."""
 
     name: str
     direction: str  # "in" | "out"
@@ -43,6 +46,12 @@ class Buffer:
     meaning: str | None = None
     extension: str | None = None
     location: Location | None = None
+    peer_agent: str | None = None
+    peer_key: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.peer_key is None and self.peer_buffer is not None:
+            object.__setattr__(self, "peer_key", self.peer)
 
     @property
     def peer_is_device(self) -> bool:
@@ -133,6 +142,14 @@ class Subsystem:
     meaning: str | None = None
     period_reason: str | None = None
     location: Location | None = None
+    key: str = ""
+    """The subsystem's name in the system, unique across agents: its own name when the
+    system has one agent, `AGENT.NAME` when it has several. Everything a run reports
+    (trace, report, summaries, progress, campaign tables) names subsystems by key."""
+
+    def __post_init__(self) -> None:
+        if not self.key:
+            object.__setattr__(self, "key", self.name)
 
     @property
     def title(self) -> str:
@@ -220,8 +237,9 @@ class System:
     def subsystems(self) -> list[Subsystem]:
         return [s for a in self.agents.values() for s in a.subsystems.values()]
 
-    def subsystem(self, name: str) -> Subsystem:
+    def subsystem(self, key: str) -> Subsystem:
+        """The subsystem whose key (`Subsystem.key`) is `key`."""
         for s in self.subsystems():
-            if s.name == name:
+            if s.key == key:
                 return s
-        raise KeyError(name)
+        raise KeyError(key)
