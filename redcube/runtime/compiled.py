@@ -260,7 +260,8 @@ class SubsystemRunner:
         values written to memory and output buffers are always on, and `check_writes`
         exists only so that benchmarks/interpreter.py can measure what they cost."""
         self.sub = sub
-        self.name = sub.name
+        self.key = sub.key
+        """The subsystem's key (`ir.Subsystem.key`): how the run names it everywhere."""
         self.where = f"{sub.agent}.{sub.name}"
         self.period_ms = sub.period_ms
         self.check = check_contracts

@@ -92,10 +92,12 @@ class Interpreter:
         self.trace = trace
         self.clock = clock
         self.base_ms = system.base_step_ms
-        subs = sorted(system.subsystems(), key=lambda s: s.name)
-        self.runners = {s.name: SubsystemRunner(s, check_contracts=check_contracts) for s in subs}
-        self.times = {s.name: StepTimes(s.period_ms, array("q")) for s in subs}
-        self.every = {s.name: s.period_ms // self.base_ms for s in subs}
+        # Subsystems are identified by key (`ir.Subsystem.key`: `AGENT.NAME` when the system
+        # has several agents), and stepped, committed and traced in key order.
+        subs = sorted(system.subsystems(), key=lambda s: s.key)
+        self.runners = {s.key: SubsystemRunner(s, check_contracts=check_contracts) for s in subs}
+        self.times = {s.key: StepTimes(s.period_ms, array("q")) for s in subs}
+        self.every = {s.key: s.period_ms // self.base_ms for s in subs}
         self.routes = self._routes(subs)
         # Each device is sensed once per its own period, whatever the number of readers.
         self.sensors = [
@@ -114,19 +116,30 @@ class Interpreter:
     @staticmethod
     def _bound(system: ir.System, device: str) -> bool:
         return any(
-            b.peer == device
+            b.peer_buffer is None and b.peer == device
             for s in system.subsystems()
             for b in (*s.inputs.values(), *s.outputs.values())
         )
 
     @staticmethod
     def _routes(subs: list[ir.Subsystem]) -> dict[tuple[str, str], tuple[str, str | None]]:
-        """(subsystem, output buffer) -> (peer subsystem or device, peer input buffer or None)."""
-        return {(s.name, b.name): (b.peer, b.peer_buffer) for s in subs for b in s.outputs.values()}
+        """(subsystem key, output buffer) -> (the peer subsystem's key, or the device, and the
+        peer's input buffer, or None for a device). A buffer between agents is routed like
+        one inside an agent: by the peer's key."""
+        return {
+            (s.key, b.name): (b.peer if b.peer_buffer is None else b.peer_key, b.peer_buffer)
+            for s in subs
+            for b in s.outputs.values()
+        }
 
     @staticmethod
     def _readers(subs: list[ir.Subsystem], device: str) -> list[tuple[str, str]]:
-        return [(s.name, b.name) for s in subs for b in s.inputs.values() if b.peer == device]
+        return [
+            (s.key, b.name)
+            for s in subs
+            for b in s.inputs.values()
+            if b.peer_buffer is None and b.peer == device
+        ]
 
     @property
     def t_ms(self) -> int:
@@ -158,7 +171,7 @@ class Interpreter:
         commands = self._commit(results)
         if self.trace is not None:
             for runner, result, elapsed in results:
-                self.trace.step(t_ms, runner.name, result, elapsed)
+                self.trace.step(t_ms, runner.key, result, elapsed)
         if plant is not None:
             for device, values in commands:
                 try:
@@ -204,7 +217,7 @@ class Interpreter:
         commands = []
         for runner, result, _ in results:
             for buf, values in result.writes.items():
-                peer, peer_buf = self.routes[(runner.name, buf)]
+                peer, peer_buf = self.routes[(runner.key, buf)]
                 if peer_buf is None:
                     commands.append((peer, values))
                 else:

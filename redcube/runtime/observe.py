@@ -45,7 +45,8 @@ class RunView:
 
     @property
     def subsystems(self) -> list[str]:
-        """The subsystems, in name order."""
+        """The subsystems' keys (`ir.Subsystem.key`: `AGENT.NAME` when the system has several
+        agents), in key order; every method below names a subsystem by its key."""
         return list(self._runners)
 
     def subsystem(self, sub: str) -> ir.Subsystem:
@@ -79,10 +80,10 @@ class RunView:
         self.t_ms = t_ms
         self._sensed = sensed
         for runner, result, _ in results:
-            self._behaviour[runner.name] = result.behaviour
-            self._stepped_at[runner.name] = t_ms
+            self._behaviour[runner.key] = result.behaviour
+            self._stepped_at[runner.key] = t_ms
             for buffer, values in result.writes.items():
-                self._written[(runner.name, buffer)] = Written(t_ms, values)
+                self._written[(runner.key, buffer)] = Written(t_ms, values)
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ class CameraReport:
     in frame C, e.g. r1_1's `T_CG_c`), with its width `buffer.width` when the buffer has a
     float field `w` or `width`."""
 
-    sub: str
+    sub: str  # the subsystem's key
     buffer: str
     pose: str
     width: str | None
@@ -105,7 +106,7 @@ def camera_reports(
     """The camera-frame poses written by the subsystems that read one of `cameras`."""
     cameras = set(cameras)
     out = []
-    for sub in sorted(subsystems, key=lambda s: s.name):
+    for sub in sorted(subsystems, key=lambda s: s.key):
         devices = [
             b.peer for b in sub.inputs.values() if b.peer_buffer is None and b.peer in cameras
         ]
@@ -119,7 +120,7 @@ def camera_reports(
             )
             for name, f in fields.items():
                 if f.vtype.kind == "pose" and name.startswith("T_C"):
-                    out.append(CameraReport(sub.name, buffer.name, name, width, devices[0]))
+                    out.append(CameraReport(sub.key, buffer.name, name, width, devices[0]))
     return out
 
 

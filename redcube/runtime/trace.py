@@ -73,10 +73,10 @@ def trace_layout(system: ir.System) -> dict[str, Any]:
     """The header's description of the spec's shape, so that a trace reads without its spec:
     per subsystem its behaviours, its memory fields and its buffers' fields with their types
     (and where each input buffer is filled from: `peer.buffer` or a device), and the initial
-    memory."""
+    memory. Subsystems are named by key (`ir.Subsystem.key`)."""
     layout: dict[str, Any] = {}
-    for s in sorted(system.subsystems(), key=lambda s: s.name):
-        layout[s.name] = {
+    for s in sorted(system.subsystems(), key=lambda s: s.key):
+        layout[s.key] = {
             "behaviours": list(s.behaviours),
             "memory": {n: _type(f.vtype) for n, f in s.memory.items()},
             "inputs": {
@@ -89,13 +89,16 @@ def trace_layout(system: ir.System) -> dict[str, Any]:
             },
         }
     initial = {
-        s.name: to_json({n: f.init for n, f in s.memory.items()}) for s in system.subsystems()
+        s.key: to_json({n: f.init for n, f in s.memory.items()}) for s in system.subsystems()
     }
     return {"layout": layout, "initial_memory": initial}
 
 
 def _peer(buffer: ir.Buffer) -> str:
-    return buffer.peer if buffer.peer_buffer is None else f"{buffer.peer}.{buffer.peer_buffer}"
+    """A device's name, or the peer subsystem's key and buffer (`a2.c.x_t` between agents)."""
+    if buffer.peer_buffer is None:
+        return buffer.peer
+    return f"{buffer.peer_key}.{buffer.peer_buffer}"
 
 
 def _type(vtype: Any) -> dict[str, Any]:
