@@ -118,6 +118,7 @@ def parse_predicate(text: str) -> Node:
     except (ValueError, MemoryError, RecursionError):
         raise ExprError("condition cannot be parsed", 0) from None
     cols = _Cols(text.strip(), len(text) - len(text.lstrip()))
+    _refuse_non_ascii_names(tree, text.strip(), cols)
     _refuse_private(tree, cols)
     try:
         return _convert(tree.body, cols)
@@ -137,6 +138,28 @@ class _Cols:
             return byte_offset + self.shift
         head = self.text.encode("utf-8")[:byte_offset].decode("utf-8", errors="ignore")
         return len(head) + self.shift
+
+
+def _refuse_non_ascii_names(tree: ast.AST, text: str, cols: _Cols) -> None:
+    """Refuse names with letters outside ASCII. Python folds look-alikes (a full-width 'ｘ'
+    is read as 'x'), so without this a condition could name a field other than the one it
+    shows; the spec's own names are ASCII."""
+    if text.isascii():
+        return
+    found: list[tuple[int, str]] = []
+    for n in ast.walk(tree):
+        if isinstance(n, ast.Name | ast.Attribute):
+            segment = ast.get_source_segment(text, n) or ""
+            if not segment.isascii():
+                word = next(w for w in segment.replace(".", " ").split() if not w.isascii())
+                found.append((cols(n.col_offset) + segment.index(word), word))
+    if found:
+        col, word = min(found)
+        raise ExprError(
+            f"name '{word}' has letters outside ASCII",
+            col,
+            hint="names are ASCII letters, digits and '_', as the spec declares them",
+        )
 
 
 def _refuse_private(tree: ast.AST, cols: _Cols) -> None:

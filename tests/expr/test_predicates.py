@@ -103,8 +103,20 @@ def test_refused_before_anything_runs(text: str, col: int, message: str) -> None
 
 def test_columns_count_characters_not_bytes() -> None:
     with pytest.raises(ExprError) as info:
-        parse_predicate("ñandú == 1 and w * 2 > 1")
-    assert info.value.col == 15
+        parse_predicate("x == 'ñandú' and w * 2 > 1")
+    assert info.value.col == 17
+
+
+@pytest.mark.parametrize(
+    ("text", "col", "word"),
+    [("ｘ_R > 1", 0, "ｘ_R"), ("ok and new(ｂ)", 11, "ｂ"), ("  b.ｆ == 1", 4, "ｆ"), ("ñandú", 0, "ñandú")],
+)
+def test_names_outside_ascii_are_refused_where_they_are(text: str, col: int, word: str) -> None:
+    # Python reads a full-width 'ｘ' as 'x': the condition would name a field it does not show
+    with pytest.raises(ExprError) as info:
+        parse_predicate(text)
+    assert info.value.message == f"name '{word}' has letters outside ASCII"
+    assert info.value.col == col
 
 
 def test_leading_spaces_shift_columns() -> None:
