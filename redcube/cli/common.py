@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import os
 import sys
 from collections.abc import Callable
 from typing import Any, TypeVar
@@ -16,8 +17,29 @@ EXIT_OK = 0
 EXIT_INVALID = 1
 EXIT_USAGE = 2
 
-out = Console(highlight=False, soft_wrap=True, emoji=False)
-err = Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
+class OutputClosed(Exception):
+    """Whoever read the command's output stopped reading (`redcube ... | head -1`)."""
+
+
+def _stop_writing() -> None:
+    # Point stdout at /dev/null so that nothing (not even Python's final flush) writes into
+    # the closed pipe again, then stop: the reader wanted no more.
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+class _Console(Console):
+    def on_broken_pipe(self) -> None:
+        # rich's own reaction is sys.exit(1), which would read as someone's stray exit
+        _stop_writing()
+        raise OutputClosed
+
+
+out = _Console(highlight=False, soft_wrap=True, emoji=False)
+err = _Console(stderr=True, highlight=False, soft_wrap=True, emoji=False)
 
 
 def print_diagnostics(diagnostics: list[Diagnostic]) -> None:
@@ -34,7 +56,8 @@ def guarded(command: F) -> F:
     """The CLI's last boundary: whatever a command meets that no inner boundary turned into
     a diagnostic — a file system refusing a path, input too deep to process, a stray
     sys.exit(), a bug — ends with one line on stderr and exit 1, never a traceback. Ctrl-C
-    and the command's own exit pass through."""
+    and the command's own exit pass through; output read by something that stops reading
+    (`| head -1`) ends the command quietly, with exit 1."""
 
     @functools.wraps(command)
     def run(*args: Any, **kwargs: Any) -> Any:
@@ -42,6 +65,8 @@ def guarded(command: F) -> F:
             return command(*args, **kwargs)
         except (typer.Exit, typer.Abort, KeyboardInterrupt):
             raise
+        except (OutputClosed, BrokenPipeError):  # the reader went away: stop, say nothing
+            _stop_writing()
         except SystemExit as exc:  # someone's sys.exit(), not the command's own exit
             err.print(f"error: the command was ended by sys.exit({exc.code})", markup=False)
         except OSError as exc:

@@ -57,3 +57,24 @@ def test_ctrl_c_is_not_swallowed(monkeypatch) -> None:
     monkeypatch.setattr(validate, "check_spec", interrupted)
     result = CliRunner().invoke(app, ["validate", SPEC])
     assert result.exit_code != 0 and result.exit_code != 1
+
+
+def test_output_read_by_something_that_stops_reading_ends_quietly():
+    # `redcube validate A B ... | head -1`: the reader closes the pipe after one line
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "redcube.cli", "validate", *[SPEC] * 30],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None and proc.stderr is not None
+    first = proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read()
+    proc.wait(timeout=120)
+    assert first.startswith(SPEC) and "valid" in first
+    assert err == "", err  # no "ended by sys.exit", no "Broken pipe", no traceback
+    assert proc.returncode == 1
