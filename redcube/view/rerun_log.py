@@ -12,7 +12,8 @@ through the run:
   as a 3-D box under the camera — as wide as the buffer's `w` field when it has one — and
   as the box's outline on the image, at every step that wrote the buffer; cleared at a
   step that did not;
-- `behaviours/<sub>`: each subsystem's behaviour as a state lane;
+- `behaviours/<sub>`: each subsystem's behaviour as a state lane (`<sub>` is
+  `<agent>/<sub>` when the system has several agents);
 - `fields/<sub>/<target>/<name>`: chosen fields as time series (`redcube trace plot`'s
   paths and defaults), an enum or a boolean as a state lane;
 - `plant/progress`: the plant's progress text when it changes.
@@ -38,6 +39,7 @@ from redcube.spec import ir
 from redcube.view.palette import behaviour_rgb
 from redcube.view.series import (
     FieldRef,
+    bind_refs,
     check_refs,
     declared_fields,
     default_panels,
@@ -73,6 +75,7 @@ def check_request(system: ir.System, fields: Sequence[str]) -> list[FieldRef]:
     header = trace_layout(system)
     if fields:
         refs = [parse_ref(f) for text in fields for f in text.split(",") if f.strip()]
+        refs = bind_refs(refs, header)
         try:
             check_refs(refs, header)
         except SpecError as exc:
@@ -128,7 +131,7 @@ class RerunRecorder(Observer):
         for sub in view.subsystems:
             names = list(self.system.subsystem(sub).behaviours)
             self.rec.log(
-                f"behaviours/{sub}",
+                f"behaviours/{_entity(sub)}",
                 rr.StateConfiguration(values=names, colors=_colours(len(names))),
                 static=True,
             )
@@ -154,7 +157,7 @@ class RerunRecorder(Observer):
                 behaviour = view.behaviour(sub) or ""
                 if self.last_behaviour.get(sub) != behaviour:
                     self.last_behaviour[sub] = behaviour
-                    rec.log(f"behaviours/{sub}", rr.StateChange(state=behaviour))
+                    rec.log(f"behaviours/{_entity(sub)}", rr.StateChange(state=behaviour))
         for ref, source, kind in self.fields:
             self._field(view, ref, source, kind)
         for device, channel in self.cameras.items():
@@ -331,8 +334,14 @@ def _colours(n: int) -> list[list[int]]:
     return [list(behaviour_rgb(i)) for i in range(n)]
 
 
+def _entity(key: str) -> str:
+    """A subsystem's key as an entity path: `c1`, or `a2/c` in a system of several agents
+    (each agent a branch of the tree)."""
+    return key.replace(".", "/")
+
+
 def _field_path(ref: FieldRef) -> str:
-    return f"fields/{ref.sub}/{ref.target}/{ref.name}" + (
+    return f"fields/{_entity(ref.sub)}/{ref.target}/{ref.name}" + (
         f"/{ref.component}" if ref.component else ""
     )
 

@@ -7,6 +7,8 @@ optionally one component of it:
     c1.x_e.T_0E_c            a pose: x, y, z and yaw
     c1.x_e.T_0E_c.z          one component (x, y, z, roll, pitch, yaw; 0, 1, … of a vector)
     c1.memory.STATUS         an enum: a step curve over its values
+    a2.c.memory.n            in a system of several agents, the subsystem is named by its
+                             agent: AGENT.SUBSYSTEM (its key in the trace)
 
 Memory values are the memory a step left (the trace holds it whenever it changed), from the
 header's initial memory on. An output buffer's values are the subsystem's writes; an input
@@ -44,20 +46,50 @@ class FieldRef:
 
 
 def parse_ref(text: str) -> FieldRef:
-    """A field path as typed; SpecError when it does not have the form."""
+    """A field path as typed; SpecError when it does not have the form. Which leading
+    parts name the subsystem (`c1`, or `a2.c` in a system of several agents) is settled
+    against the trace's subsystems by `bind_ref`; until then a path of five parts has a
+    two-part subsystem and a shorter one a one-part subsystem."""
     parts = text.strip().split(".")
-    if len(parts) not in (3, 4) or not all(parts):
+    if len(parts) not in (3, 4, 5) or not all(parts):
         raise SpecError(
             [
                 Diagnostic(
                     Location("--field"),
                     f"'{text}' is not a field path",
                     hint="write SUBSYSTEM.memory.NAME or SUBSYSTEM.BUFFER.FIELD, optionally "
-                    "followed by a component (.x, .z, .yaw, .0), e.g. c1.memory.track_p",
+                    "followed by a component (.x, .z, .yaw, .0), e.g. c1.memory.track_p "
+                    "(SUBSYSTEM is AGENT.SUBSYSTEM when the spec has several agents)",
                 )
             ]
         )
+    if len(parts) == 5:
+        return FieldRef(f"{parts[0]}.{parts[1]}", *parts[2:])
     return FieldRef(*parts)  # type: ignore[arg-type]
+
+
+def bind_ref(ref: FieldRef, subsystems: Iterable[str]) -> FieldRef:
+    """`ref` with its subsystem being the longest of `subsystems` (keys: `c1`, `a2.c`) that
+    the path starts with and leaves a target and a name after; `ref` unchanged when none
+    does (the check then says what is wrong)."""
+    parts = str(ref).split(".")
+    best = None
+    for key in subsystems:
+        n = key.count(".") + 1
+        if parts[:n] == key.split(".") and len(parts) - n in (2, 3):
+            if best is None or n > best:
+                best = n
+    if best is None:
+        return ref
+    return FieldRef(".".join(parts[:best]), *parts[best:])  # type: ignore[arg-type]
+
+
+def bind_refs(refs: Iterable[FieldRef], header: dict[str, Any]) -> list[FieldRef]:
+    """Each of `refs` bound (`bind_ref`) to the subsystems the trace's header names."""
+    keys = [str(k) for k in _layout(header)] or [
+        str(k) for k in (header.get("subsystems") or {})
+    ]
+    return [bind_ref(r, keys) for r in refs]
 
 
 @dataclass
@@ -123,7 +155,7 @@ def source_of(ref: FieldRef, header: dict[str, Any]) -> tuple[str, str, str]:
     inputs = _layout(header).get(ref.sub, {}).get("inputs", {})
     if ref.target in inputs:
         peer = str(inputs[ref.target].get("from", ""))
-        sub, _, buf = peer.partition(".")
+        sub, _, buf = peer.rpartition(".")  # the peer's key may hold a dot: a2.c.y
         return (sub, buf, ref.name)
     return (ref.sub, ref.target, ref.name)
 
@@ -377,7 +409,9 @@ def read_fields(
 
     def on_header(header: dict[str, Any]) -> None:
         chosen, only_changing = (
-            (list(panels), False) if panels is not None else default_panels(header)
+            ([Panel(tuple(bind_refs(p.refs, header)), p.title) for p in panels], False)
+            if panels is not None
+            else default_panels(header)
         )
         refs = [r for p in chosen for r in p.refs]
         check_refs(refs, header)
