@@ -42,7 +42,8 @@ class Builder:
         self.doc = doc
         self.load_code = load_code  # import the files beside the spec (only to run it)
         self.diagnostics: list[Diagnostic] = []
-        self.broken: set[tuple[str, str]] = set()  # (subsystem, buffer) already reported
+        self.broken: set[tuple[str, str]] = set()  # (subsystem key, buffer) already reported
+        self.multi = len(model.agents) > 1
         self.spec_dir = (
             Path(doc.file).resolve().parent if doc.file and not doc.file.startswith("<") else None
         )
@@ -92,31 +93,48 @@ class Builder:
         self.diagnostics.append(Diagnostic(location, exc.message, hint=exc.hint))
 
     # -- whole system ------------------------------------------------------------------
+    def key(self, agent: str, name: str) -> str:
+        """A subsystem's name in the system (`ir.Subsystem.key`): its own name when the
+        system has one agent, AGENT.NAME when it has several."""
+        return f"{agent}.{name}" if self.multi else name
+
     def build(self) -> ir.System:
         devices = {n: self.device(n, d) for n, d in self.model.devices.items()}
         periods = {n: d.period_ms for n, d in devices.items()}
-        raw: dict[str, tuple[str, SubsystemModel]] = {}
+        # Subsystem names are per agent: the builder keys subsystems by (agent, name).
+        raw: dict[tuple[str, str], SubsystemModel] = {}
         for agent_name, agent in self.model.agents.items():
+            if agent_name in devices:
+                self.error(
+                    ("agents", agent_name),
+                    f"agent '{agent_name}' has the name of a device",
+                    key=True,
+                    hint="rename the agent or the device: a run names agents and devices "
+                    "side by side",
+                )
             for sub_name, sub in agent.subsystems.items():
-                if sub_name in raw or sub_name in devices:
+                if sub_name in devices:
                     self.error(
                         ("agents", agent_name, "subsystems", sub_name),
                         f"name '{sub_name}' is used twice",
                         key=True,
+                        hint=f"'{sub_name}' is a device; a subsystem and a device need "
+                        "different names",
                     )
                     continue
-                raw[sub_name] = (agent_name, sub)
-                periods[sub_name] = sub.period_ms
+                raw[(agent_name, sub_name)] = sub
+                periods[self.key(agent_name, sub_name)] = sub.period_ms
         self.periods = periods
         self.devices = devices
         self.raw = raw
         agents = {}
-        for agent_name, agent in self.model.agents.items():
+        for agent_name in self.model.agents:
             self.check_agent_kinds(agent_name)
             subs = {
-                n: self.subsystem(agent_name, n, s) for n, (a, s) in raw.items() if a == agent_name
+                n: self.subsystem(agent_name, n, s) for (a, n), s in raw.items() if a == agent_name
             }
-            agents[agent_name] = ir.Agent(agent_name, subs, agent.meaning)
+            agents[agent_name] = ir.Agent(agent_name, subs, self.model.agents[agent_name].meaning)
+        self.check_device_owners(agents)
         base = math.gcd(*periods.values()) if periods else 1
         self.base_step_ms = base
         return ir.System(
@@ -157,8 +175,33 @@ class Builder:
                 path + (extra, "kind"),
                 f"agent '{agent_name}' must have exactly one control subsystem; "
                 f"'{extra}' is a second one (after '{controls[0]}')",
-                hint="split it into another agent, or make it a virtual effector or receptor",
+                hint="make it a virtual effector or receptor, or split it into another agent: "
+                "control subsystems of different agents exchange data through inter-agent "
+                "buffers (peer AGENT.SUBSYSTEM.BUFFER)",
             )
+
+    def check_device_owners(self, agents: Mapping[str, ir.Agent]) -> None:
+        """A device belongs to one agent: only subsystems of that agent bind it."""
+        owner: dict[str, tuple[str, str]] = {}  # device -> (agent, 'KEY.BUFFER') first binding
+        for agent_name, agent in agents.items():
+            reported: set[str] = set()
+            for sub in agent.subsystems.values():
+                for buf in [*sub.inputs.values(), *sub.outputs.values()]:
+                    if not buf.peer_is_device:
+                        continue
+                    first = owner.setdefault(buf.peer, (agent_name, f"{sub.key}.{buf.name}"))
+                    if first[0] == agent_name or buf.peer in reported:
+                        continue
+                    reported.add(buf.peer)
+                    side, end = ("inputs", "from") if buf.direction == "in" else ("outputs", "to")
+                    self.error(
+                        ("agents", agent_name, "subsystems", sub.name, side, buf.name, end),
+                        f"device '{buf.peer}' is bound by agent '{first[0]}' already "
+                        f"(by {first[1]})",
+                        hint="a device belongs to one agent: bind it from that agent's virtual "
+                        "effector or receptor, and pass what other agents need through the "
+                        "control subsystems' inter-agent buffers",
+                    )
 
     def plant(self) -> ir.Plant | None:
         """The plant the spec names, checked against its devices (see redcube.plants).
@@ -264,15 +307,39 @@ class Builder:
             where = ("assumptions", name, "value")
             if self.finite(where, a.value) and abs(a.value) > 1e9:
                 self.error(where, f"value: {a.value:g} is out of range (at most 1e9 in size)")
+            travel = []
             for i, sub in enumerate(a.travel_per_step):
-                if sub not in self.periods:
-                    self.error(
-                        ("assumptions", name, "travel_per_step", i),
-                        f"unknown subsystem '{sub}'",
-                        hint=did_you_mean(sub, self.periods),
-                    )
-            out[name] = ir.Assumption(name, a.value, a.unit, a.meaning, tuple(a.travel_per_step))
+                found = self.period_name(sub, None, ("assumptions", name, "travel_per_step", i))
+                if found is not None:
+                    travel.append(found)
+            out[name] = ir.Assumption(name, a.value, a.unit, a.meaning, tuple(travel))
         return out
+
+    def period_name(self, text: str, agent: str | None, path: P) -> str | None:
+        """The key of the subsystem, or the device, that `text` names where a time step is
+        read (period_ratio, travel_per_step); None after reporting. In a system of several
+        agents a subsystem is AGENT.NAME; a bare NAME is a subsystem of `agent` (the field's
+        own agent), or else the one subsystem of the system that has that name."""
+        if text in self.periods:
+            return text
+        if self.multi and "." not in text:
+            if agent is not None and (agent, text) in self.raw:
+                return self.key(agent, text)
+            owners = [a for (a, n) in self.raw if n == text]
+            if len(owners) == 1:
+                return self.key(owners[0], text)
+            if owners:
+                self.error(
+                    path,
+                    f"'{text}' is a subsystem of agents {', '.join(owners)}: say which",
+                    hint=f"write {' or '.join(self.key(a, text) for a in owners)}",
+                )
+                return None
+        hint = did_you_mean(text, list(self.periods))
+        if hint is None and self.multi:
+            hint = "a subsystem of a system of several agents is named AGENT.SUBSYSTEM"
+        self.error(path, f"unknown subsystem '{text}'", hint=hint)
+        return None
 
     # -- fields and devices ------------------------------------------------------------
     def vtype(self, fm: FieldModel) -> ValueType:
@@ -284,11 +351,14 @@ class Builder:
             shape=tuple(fm.shape) if fm.shape else None,
         )
 
-    def field(self, name: str, fm: FieldModel, path: P, *, memory: bool = False) -> ir.Field:
+    def field(
+        self, name: str, fm: FieldModel, path: P, *, memory: bool = False, agent: str | None = None
+    ) -> ir.Field:
         vtype = self.vtype(fm)
         init = None
+        derived = None
         if memory:
-            init = self.initial_value(vtype, fm.init, path + ("init",))
+            init, derived = self.initial_value(vtype, fm.init, path + ("init",), agent)
         elif fm.init is not None:
             self.error(
                 path + ("init",),
@@ -296,9 +366,6 @@ class Builder:
                 hint="a buffer or a device channel starts empty; remove 'init'",
                 key=True,
             )
-        derived = None
-        if isinstance(fm.init, dict) and isinstance(fm.init.get("period_ratio"), list):
-            derived = " / ".join(f"{n} step" for n in fm.init["period_ratio"])
         return ir.Field(
             name,
             vtype,
@@ -310,43 +377,47 @@ class Builder:
             derived,
         )
 
-    def initial_value(self, vtype: ValueType, data: Any, path: P) -> Any:
+    def initial_value(
+        self, vtype: ValueType, data: Any, path: P, agent: str | None = None
+    ) -> tuple[Any, str | None]:
+        """A memory field's initial value, and how it is derived (a period_ratio) or None."""
         if isinstance(data, dict) and set(data) == {"period_ratio"}:
-            return self.period_ratio(vtype, data["period_ratio"], path + ("period_ratio",))
+            return self.period_ratio(vtype, data["period_ratio"], path + ("period_ratio",), agent)
         if data is None:
-            return default_value(vtype)
+            return default_value(vtype), None
         try:
-            return literal(vtype, data)
+            return literal(vtype, data), None
         except ValueError as exc:
             self.error(path, f"initial value: {exc}")
-            return default_value(vtype)
+            return default_value(vtype), None
 
-    def period_ratio(self, vtype: ValueType, names: Any, path: P) -> Any:
+    def period_ratio(
+        self, vtype: ValueType, names: Any, path: P, agent: str | None
+    ) -> tuple[Any, str | None]:
         if vtype.kind != "int":
             self.error(path, "period_ratio gives an integer; the field must be int")
-            return default_value(vtype)
+            return default_value(vtype), None
         if not (
             isinstance(names, list) and len(names) == 2 and all(isinstance(n, str) for n in names)
         ):
             self.error(path, "period_ratio takes two subsystem names: [slower, faster]")
-            return 0
-        periods = {}
+            return 0, None
+        keys = []
         for i, n in enumerate(names):
-            if n not in self.periods:
-                self.error(
-                    path + (i,), f"unknown subsystem '{n}'", hint=did_you_mean(n, self.periods)
-                )
-                return 0
-            periods[n] = self.periods[n]
-        a, b = periods[names[0]], periods[names[1]]
+            found = self.period_name(n, agent, path + (i,))
+            if found is None:
+                return 0, None
+            keys.append(found)
+        a, b = self.periods[keys[0]], self.periods[keys[1]]
+        derived = " / ".join(f"{k} step" for k in keys)
         if a % b:
             self.error(
                 path,
-                f"{names[0]}'s step ({a} ms) / {names[1]}'s step ({b} ms) is not a whole number",
+                f"{keys[0]}'s step ({a} ms) / {keys[1]}'s step ({b} ms) is not a whole number",
                 hint="choose time steps whose ratio is an integer",
             )
-            return 0
-        return a // b
+            return 0, derived
+        return a // b, derived
 
     def device(self, name: str, d: DeviceModel) -> ir.Device:
         path = ("devices", name)
@@ -372,7 +443,8 @@ class Builder:
     def subsystem(self, agent: str, name: str, s: SubsystemModel) -> ir.Subsystem:
         path: P = ("agents", agent, "subsystems", name)
         memory = {
-            f: self.field(f, fm, path + ("memory", f), memory=True) for f, fm in s.memory.items()
+            f: self.field(f, fm, path + ("memory", f), memory=True, agent=agent)
+            for f, fm in s.memory.items()
         }
         inputs = {b: self.buffer(agent, name, b, "in", path + ("inputs", b)) for b in s.inputs}
         outputs = {b: self.buffer(agent, name, b, "out", path + ("outputs", b)) for b in s.outputs}
@@ -404,6 +476,7 @@ class Builder:
             s.meaning,
             s.period_reason,
             self.doc.locate(path, key=True),
+            key=self.key(agent, name),
         )
         behaviours = {}
         for bname, bm in s.behaviours.items():
@@ -425,22 +498,24 @@ class Builder:
             s.meaning,
             s.period_reason,
             shell.location,
+            key=shell.key,
         )
 
     def buffer(self, agent: str, sub: str, name: str, direction: str, path: P) -> ir.Buffer | None:
-        s = self.raw[sub][1]
+        s = self.raw[(agent, sub)]
+        key = self.key(agent, sub)
         bm = s.inputs[name] if direction == "in" else s.outputs[name]
         peer_text = bm.from_ if direction == "in" else bm.to
         peer_key = "from" if direction == "in" else "to"
         peer_fields = self.peer_fields(agent, sub, name, direction, peer_text, path + (peer_key,))
         if peer_fields is None:
-            self.broken.add((sub, name))
+            self.broken.add((key, name))
             return None
-        peer, _, peer_buffer = peer_text.partition(".")
+        peer_agent, peer, peer_buffer = split_peer(agent, peer_text)
         own = {f: self.field(f, fm, path + ("fields", f)) for f, fm in (bm.fields or {}).items()}
         if bm.fields is None:
             if peer_fields == "undeclared" and direction == "out":
-                self.broken.add((sub, name))  # reported once, by the input buffer at the other end
+                self.broken.add((key, name))  # reported once, by the input buffer at the other end
                 return None
             if peer_fields == "undeclared":
                 self.error(
@@ -448,24 +523,26 @@ class Builder:
                     f"buffer '{name}' declares no fields and neither does its peer '{peer_text}'",
                     hint="declare 'fields' on one side of the connection",
                 )
-                self.broken.add((sub, name))
+                self.broken.add((key, name))
                 return None
             fields = peer_fields
         else:
             fields = own
-            if isinstance(peer_fields, dict) and (direction == "in" or "." not in peer_text):
+            if isinstance(peer_fields, dict) and (direction == "in" or peer_buffer is None):
                 # Both ends declare fields: compare them once, at the input buffer.
                 self.compare_fields(own, peer_fields, peer_text, path)
         return ir.Buffer(
             name,
             direction,
             peer,
-            peer_buffer or None,
+            peer_buffer,
             fields,
             bm.symbol,
             bm.meaning,
             bm.extension,
             self.doc.locate(path, key=True),
+            peer_agent=peer_agent,
+            peer_key=None if peer_agent is None else self.key(peer_agent, peer),
         )
 
     def compare_fields(
@@ -491,33 +568,87 @@ class Builder:
                     key=True,
                 )
 
+    def agent_subs(self, agent: str) -> list[str]:
+        return [n for (a, n) in self.raw if a == agent]
+
+    def peer_subsystem(self, agent: str, peer_text: str, path: P) -> tuple[str, str, str] | None:
+        """(agent, subsystem, buffer) that SUBSYSTEM.BUFFER or AGENT.SUBSYSTEM.BUFFER, written
+        in `agent`, names; None after reporting what is wrong with it."""
+        parts = peer_text.split(".")
+        if len(parts) > 3 or not all(parts):
+            self.error(
+                path,
+                f"peer '{peer_text}' is not SUBSYSTEM.BUFFER, AGENT.SUBSYSTEM.BUFFER or DEVICE",
+            )
+            return None
+        if len(parts) == 3:
+            peer_agent, peer, peer_buffer = parts
+            if peer_agent == agent:
+                self.error(
+                    path,
+                    f"'{peer_agent}' is this buffer's own agent",
+                    hint=f"write {peer}.{peer_buffer}: a buffer of the same agent is named "
+                    "SUBSYSTEM.BUFFER, one of another agent AGENT.SUBSYSTEM.BUFFER",
+                )
+                return None
+            if peer_agent not in self.model.agents:
+                hint = "this spec has one agent: a buffer of the same agent is SUBSYSTEM.BUFFER"
+                if self.multi:
+                    others = ", ".join(a for a in self.model.agents if a != agent)
+                    hint = did_you_mean(peer_agent, self.model.agents) or f"the agents: {others}"
+                self.error(path, f"unknown agent '{peer_agent}'", hint=hint)
+                return None
+            if (peer_agent, peer) not in self.raw:
+                subs = self.agent_subs(peer_agent)
+                self.error(
+                    path,
+                    f"agent '{peer_agent}' has no subsystem '{peer}'",
+                    hint=did_you_mean(peer, subs) or f"its subsystems: {', '.join(subs)}",
+                )
+                return None
+            return peer_agent, peer, peer_buffer
+        peer, peer_buffer = parts
+        if (agent, peer) not in self.raw:
+            owners = [a for (a, n) in self.raw if n == peer and a != agent]
+            hint = did_you_mean(peer, self.agent_subs(agent))
+            if hint is None and owners:
+                hint = (
+                    f"'{peer}' is a subsystem of agent '{owners[0]}': "
+                    f"write {owners[0]}.{peer}.{peer_buffer}"
+                )
+            elif hint is None and peer in self.model.agents:
+                hint = f"'{peer}' is an agent: a buffer of another agent is AGENT.SUBSYSTEM.BUFFER"
+            self.error(
+                path,
+                f"unknown subsystem '{peer}'" + (" in this agent" if owners else ""),
+                hint=hint,
+            )
+            return None
+        return agent, peer, peer_buffer
+
     def peer_fields(
         self, agent: str, sub: str, name: str, direction: str, peer_text: str, path: P
     ) -> dict[str, ir.Field] | str | None:
         """The peer's declared fields ('undeclared' when it has none); None after an error."""
-        kind = self.raw[sub][1].kind
+        kind = self.raw[(agent, sub)].kind
         if "." not in peer_text:
-            return self.device_peer(sub, kind, direction, peer_text, path)
-        peer, _, peer_buffer = peer_text.partition(".")
-        if peer not in self.raw or self.raw[peer][0] != agent:
-            where = "in this agent" if peer in self.raw else ""
-            self.error(
-                path,
-                f"unknown subsystem '{peer}' {where}".strip(),
-                hint=did_you_mean(peer, [n for n, (a, _) in self.raw.items() if a == agent]),
-            )
+            return self.device_peer(agent, kind, direction, peer_text, path)
+        found = self.peer_subsystem(agent, peer_text, path)
+        if found is None:
             return None
-        if peer == sub:
+        peer_agent, peer, peer_buffer = found
+        across = peer_agent != agent
+        me = f"{agent}.{sub}.{name}" if across else f"{sub}.{name}"  # how the peer names us
+        shown = f"{peer_agent}.{peer}" if across else peer
+        if not across and peer == sub:
             self.error(path, "a buffer cannot connect a subsystem to itself")
             return None
-        peer_model = self.raw[peer][1]
-        if kind != "control" and peer_model.kind != "control":
-            inputs = peer_model.inputs
-            reported_there = (
-                direction == "out"
-                and peer_buffer in inputs
-                and inputs[peer_buffer].from_ == f"{sub}.{name}"
-            )
+        peer_model = self.raw[(peer_agent, peer)]
+        others = peer_model.outputs if direction == "in" else peer_model.inputs
+        back_of = lambda b: b.to if direction == "in" else b.from_  # noqa: E731
+        names_me = peer_buffer in others and back_of(others[peer_buffer]) == me
+        if not across and kind != "control" and peer_model.kind != "control":
+            reported_there = direction == "out" and names_me
             if not reported_there:  # else the input buffer at the other end reports it, once
                 self.error(
                     path,
@@ -525,32 +656,53 @@ class Builder:
                     "control subsystem",
                 )
             return None
-        others = peer_model.outputs if direction == "in" else peer_model.inputs
+        if across and (kind != "control" or peer_model.kind != "control"):
+            # Reported once: by the end that is not a control subsystem (the input buffer
+            # when neither is), or here when the other end does not name this buffer.
+            if kind != "control":
+                reported_there = direction == "out" and names_me and peer_model.kind != "control"
+                if not reported_there:
+                    self.error(
+                        path,
+                        f"a {kind.replace('_', ' ')} exchanges data only inside its agent: "
+                        "only control subsystems have buffers to other agents",
+                        hint=f"connect it to agent '{agent}''s control subsystem, and give that "
+                        f"one the buffer to agent '{peer_agent}'",
+                    )
+            elif not names_me:
+                self.error(
+                    path,
+                    f"'{shown}' is a {peer_model.kind.replace('_', ' ')} of agent "
+                    f"'{peer_agent}': only control subsystems have buffers to other agents",
+                    hint="virtual effectors and receptors stay private to their agent: connect "
+                    f"to agent '{peer_agent}''s control subsystem",
+                )
+            return None
         side = "output" if direction == "in" else "input"
         if peer_buffer not in others:
             self.error(
                 path,
-                f"'{peer}' has no {side} buffer '{peer_buffer}'",
+                f"'{shown}' has no {side} buffer '{peer_buffer}'",
                 hint=did_you_mean(peer_buffer, others),
             )
             return None
         back = others[peer_buffer]
-        back_text = back.to if direction == "in" else back.from_
-        if back_text != f"{sub}.{name}" and not self.names_buffer(agent, back_text, direction):
+        back_text = back_of(back)
+        if back_text != me and not self.names_buffer(peer_agent, back_text, direction):
             return None  # the peer's own reference is wrong; it is reported there
-        if back_text != f"{sub}.{name}":
+        if back_text != me:
             self.error(
                 path,
-                f"'{peer_text}' is connected to '{back_text}', not to '{sub}.{name}'",
+                f"'{peer_text}' is connected to '{back_text}', not to '{me}'",
                 hint=f"a buffer has one peer: set its '{'to' if direction == 'in' else 'from'}' to "
-                f"{sub}.{name}, or give '{peer}' another buffer for '{sub}.{name}'",
+                f"{me}, or give '{shown}' another buffer for '{me}'",
             )
             return None
         if back.fields is None:
             return "undeclared"
         peer_path: P = (
             "agents",
-            agent,
+            peer_agent,
             "subsystems",
             peer,
             "outputs" if direction == "in" else "inputs",
@@ -559,25 +711,32 @@ class Builder:
         return {f: self.field(f, fm, peer_path + ("fields", f)) for f, fm in back.fields.items()}
 
     def names_buffer(self, agent: str, text: str, direction: str) -> bool:
-        """Whether a peer's own reference `text` names something that exists (a device, or a
-        buffer of this agent on the side it needs); when not, that peer reports it."""
+        """Whether a peer's own reference `text`, written in `agent`, names something that
+        exists (a device, or a buffer on the side it needs of a subsystem it may name); when
+        not, that peer reports it."""
         if "." not in text:
             return text in self.devices
-        peer, _, buf = text.partition(".")
-        if peer not in self.raw or self.raw[peer][0] != agent:
+        parts = text.split(".")
+        if len(parts) == 2:
+            found: tuple[str, ...] = (agent, *parts)
+        elif len(parts) == 3 and parts[0] != agent and parts[0] in self.model.agents:
+            found = tuple(parts)
+        else:
             return False
-        s = self.raw[peer][1]
-        return buf in (s.inputs if direction == "in" else s.outputs)
+        s = self.raw.get((found[0], found[1]))
+        if s is None:
+            return False
+        return found[2] in (s.inputs if direction == "in" else s.outputs)
 
     def device_peer(
-        self, sub: str, kind: str, direction: str, device: str, path: P
+        self, agent: str, kind: str, direction: str, device: str, path: P
     ) -> dict[str, ir.Field] | None:
         if device not in self.devices:
             self.error(
                 path,
                 f"unknown peer '{device}'",
-                hint=did_you_mean(device, list(self.devices) + list(self.raw))
-                or "a peer is SUBSYSTEM.BUFFER or a device name",
+                hint=did_you_mean(device, list(self.devices) + self.agent_subs(agent))
+                or "a peer is SUBSYSTEM.BUFFER, AGENT.SUBSYSTEM.BUFFER or a device name",
             )
             return None
         d = self.devices[device]
@@ -596,6 +755,17 @@ class Builder:
             )
             return None
         return dict(fields)
+
+
+def split_peer(agent: str, text: str) -> tuple[str | None, str, str | None]:
+    """(agent, subsystem, buffer) of a well-formed peer written in `agent`; (None, DEVICE,
+    None) for a device."""
+    parts = text.split(".")
+    if len(parts) == 1:
+        return None, text, None
+    if len(parts) == 2:
+        return agent, parts[0], parts[1]
+    return parts[0], parts[1], parts[2]
 
 
 def _nonblank(text: str) -> int:
@@ -670,7 +840,7 @@ class BehaviourBuilder:
             return None
 
     def broken_inputs(self) -> set[str]:
-        return {b for s, b in self.b.broken if s == self.sub.name}
+        return {b for s, b in self.b.broken if s == self.sub.key}
 
     def build(self) -> ir.Behaviour | None:
         m = self.model
@@ -704,7 +874,7 @@ class BehaviourBuilder:
             return self.sub.memory
         if target in self.sub.outputs:
             return self.sub.outputs[target].fields
-        if (self.sub.name, target) in self.b.broken:
+        if (self.sub.key, target) in self.b.broken:
             return None  # the buffer's own error is reported
         self.b.error(
             path,

@@ -191,7 +191,7 @@ class AssumptionModel(_Strict):
     value: float = Field(description="the figure (finite, |value| at most 1e9)")
     unit: str | None = None
     meaning: str | None = None
-    travel_per_step: list[Ident] = Field(
+    travel_per_step: list[str] = Field(
         default_factory=list,
         description="subsystems whose per-step travel at this speed is derived",
     )

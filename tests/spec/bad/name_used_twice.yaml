@@ -1,14 +1,7 @@
-# expect: 14:7: error: name 'c' is used twice
+# expect: 7:7: error: name 'c' is used twice
 redcube: 1
 name: tiny
 agents:
-  b:
-    subsystems:
-      c:
-        kind: control
-        period_ms: 10
-        behaviours:
-          Run: {initial: true, terminal: false}
   a:
     subsystems:
       c:
@@ -16,3 +9,9 @@ agents:
         period_ms: 10
         behaviours:
           Run: {initial: true, terminal: false}
+devices:
+  c:
+    kind: real_receptor
+    period_ms: 10
+    outputs:
+      x: {type: float}
