@@ -86,9 +86,7 @@ def bind_ref(ref: FieldRef, subsystems: Iterable[str]) -> FieldRef:
 
 def bind_refs(refs: Iterable[FieldRef], header: dict[str, Any]) -> list[FieldRef]:
     """Each of `refs` bound (`bind_ref`) to the subsystems the trace's header names."""
-    keys = [str(k) for k in _layout(header)] or [
-        str(k) for k in (header.get("subsystems") or {})
-    ]
+    keys = [str(k) for k in _layout(header)] or [str(k) for k in (header.get("subsystems") or {})]
     return [bind_ref(r, keys) for r in refs]
 
 

@@ -1,0 +1,278 @@
+"""Systems of several agents: inter-agent buffers follow the rules of buffers inside an agent
+(docs/semantics.md, "Systems of several agents"), and subsystems are named by key."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from redcube.runtime.engine import Interpreter
+from redcube.runtime.session import RunOptions, run_system
+from tests.conftest import SPECS
+from tests.runtime.helpers import load, run_trace, steps_of, without_timing, write_spec
+
+TOKEN_RING = SPECS / "examples" / "token_ring.yaml"
+
+
+def agent(name: str, prev: str, nxt: str, *, period: int, hold: int, has: bool, receptor=None):
+    """An agent whose control subsystem `c` keeps a token for `hold` steps and passes it to
+    agent `nxt` (input from `prev`), with an optional private virtual receptor `r` of
+    period `receptor` whose count `c` reads while it waits."""
+    c: dict = {
+        "kind": "control",
+        "period_ms": period,
+        "memory": {
+            "has": {"type": "bool", "init": has},
+            "token": {"type": "int", "init": 0},
+            "hold": {"type": "int", "init": hold},
+            "seen": {"type": "int", "init": 0},
+        },
+        "inputs": {"x_t": {"from": f"{prev}.c.y_t"}},
+        "outputs": {"y_t": {"to": f"{nxt}.c.x_t", "fields": {"token": {"type": "int"}}}},
+        "behaviours": {
+            "Hold": {
+                "initial": "has",
+                "terminal": "steps >= hold",
+                "transitions": [
+                    {
+                        "target": "y_t",
+                        "when": "steps >= hold",
+                        "blocks": [
+                            {"call": "blocks_for_tests:increment", "in": {"value": "token"}}
+                        ],
+                        "set": {"token": "next"},
+                    },
+                    {
+                        "target": "memory",
+                        "when": "steps >= hold",
+                        "set": {"has": {"value": False}, "token": "next"},
+                    },
+                ],
+            },
+            "Wait": {"initial": "not has and not new(x_t)", "terminal": True},
+            "Take": {
+                "initial": "not has and new(x_t)",
+                "terminal": True,
+                "transitions": [
+                    {"target": "memory", "set": {"has": {"value": True}, "token": "x_t.token"}}
+                ],
+            },
+        },
+    }
+    subsystems = {"c": c}
+    if receptor is not None:
+        c["inputs"]["x_r"] = {"from": "r.y"}
+        c["behaviours"]["Wait"]["transitions"] = [
+            {"target": "memory", "when": "new(x_r)", "set": {"seen": "x_r.count"}}
+        ]
+        subsystems["r"] = {
+            "kind": "virtual_receptor",
+            "period_ms": receptor,
+            "memory": {"count": {"type": "int", "init": 0}},
+            "outputs": {"y": {"to": "c.x_r", "fields": {"count": {"type": "int"}}}},
+            "behaviours": {
+                "Tick": {
+                    "initial": True,
+                    "terminal": False,
+                    "transitions": [
+                        {
+                            "target": "y",
+                            "blocks": [
+                                {"call": "blocks_for_tests:increment", "in": {"value": "count"}}
+                            ],
+                            "set": {"count": "next"},
+                        },
+                        {"target": "memory", "set": {"count": "next"}},
+                    ],
+                }
+            },
+        }
+    return name, subsystems
+
+
+def ring(agents: list[tuple[str, dict]], name: str = "ring") -> str:
+    """The spec text of a system of `agents`, listed in that order."""
+    doc = {"redcube": 1, "name": name, "agents": {n: {"subsystems": s} for n, s in agents}}
+    return yaml.safe_dump(doc, sort_keys=False)
+
+
+def two(period1=20, period2=30, hold1=3, hold2=2, has2=False, receptors=(None, None)):
+    return [
+        agent("a1", "a2", "a2", period=period1, hold=hold1, has=True, receptor=receptors[0]),
+        agent("a2", "a1", "a1", period=period2, hold=hold2, has=has2, receptor=receptors[1]),
+    ]
+
+
+def hand_overs(records: list[dict]) -> tuple[list[tuple], list[tuple]]:
+    """(t_ms, sender, token) of every token sent, (t_ms, taker, token) of every one taken."""
+    sent = [
+        (r["t_ms"], r["sub"], r["writes"]["y_t"]["token"])
+        for r in steps_of(records)
+        if "y_t" in r.get("writes", {})
+    ]
+    taken = [
+        (r["t_ms"], r["sub"], r["memory"]["token"])
+        for r in steps_of(records)
+        if r["behaviour"] == "Take"
+    ]
+    return sent, taken
+
+
+def test_the_token_ring_hands_the_token_over_at_the_takers_next_step(tmp_path):
+    records, interp = run_trace(TOKEN_RING, 1000)
+    assert set(interp.runners) == {"a1.c", "a2.c"}
+    sent, taken = hand_overs(records)
+    assert [s[2] for s in sent] == list(range(1, len(sent) + 1))  # every pass counted once
+    assert len(sent) >= 10 and len(taken) in (len(sent), len(sent) - 1)
+    period = {"a1.c": 20, "a2.c": 30}
+    for (t_send, sender, token), (t_take, taker, got) in zip(sent, taken, strict=False):
+        assert taker != sender and got == token
+        # Taken at the taker's first step after the tick of the write: a step in the same
+        # tick reads the state before it.
+        assert t_take == (t_send // period[taker] + 1) * period[taker]
+    # The first hand-overs, as docs/semantics.md tells them: a1.c keeps the token for 3
+    # steps of 20 ms (t = 0, 20, 40) and sends it at 40; a2.c, at 0 and 30 waiting, takes it
+    # at 60; keeps it at 60 and 90 and sends it at 90... and at 120 a1.c steps too but
+    # reads the state before a2.c's write: it takes the token at 140.
+    assert sent[:2] == [(40, "a1.c", 1), (120, "a2.c", 2)]
+    assert taken[:2] == [(60, "a2.c", 1), (140, "a1.c", 2)]
+    same_tick = [r for r in steps_of(records, "a1.c") if r["t_ms"] == 120]
+    assert same_tick[0]["behaviour"] == "Wait" and same_tick[0]["atoms"].startswith(
+        "new(x_t) = false"
+    )
+
+
+def test_new_on_an_inter_agent_buffer_is_consumed_by_the_step_that_reads_it(tmp_path):
+    records, _ = run_trace(TOKEN_RING, 600)
+    for sub in ("a1.c", "a2.c"):
+        takes = [r for r in steps_of(records, sub) if r["behaviour"] == "Take"]
+        assert takes and all(r["consumed"] == ["x_t"] for r in takes)
+        # After a Take, new(x_t) is false again until the next hand-over: no step takes twice.
+        behaviours = [r["behaviour"] for r in steps_of(records, sub)]
+        assert all(
+            not (a == "Take" and b == "Take")
+            for a, b in zip(behaviours, behaviours[1:], strict=False)
+        )
+
+
+def test_reports_and_traces_name_subsystems_by_agent(tmp_path):
+    trace, report = tmp_path / "t.jsonl", tmp_path / "r.json"
+    system = load(TOKEN_RING)
+    result = run_system(system, RunOptions(duration_s=0.3, trace=trace, report=report))
+    assert result.outcome.reason == "duration"
+    data = json.loads(report.read_text())
+    assert set(data["subsystems"]) == set(data["behaviours"]) == set(data["final_memory"])
+    assert set(data["subsystems"]) == {"a1.c", "a2.c"}
+    assert data["subsystems"]["a1.c"]["steps"] == 15 and data["subsystems"]["a2.c"]["steps"] == 10
+    header = json.loads(trace.read_text().splitlines()[0])
+    assert header["subsystems"] == {"a1.c": 20, "a2.c": 30}
+    assert header["layout"]["a1.c"]["inputs"]["x_t"]["from"] == "a2.c.y_t"
+    assert header["layout"]["a2.c"]["outputs"]["y_t"]["to"] == "a1.c.x_t"
+    assert header["initial_memory"]["a1.c"]["has"] is True
+    assert header["initial_memory"]["a2.c"]["has"] is False
+
+
+def test_each_agents_private_buffers_stay_in_the_agent(tmp_path):
+    # Both agents have a receptor r and a control subsystem c: a1.r ticks every 10 ms, a2.r
+    # every 40 ms, and each c sees its own agent's count only.
+    path = write_spec(tmp_path, ring(two(20, 20, receptors=(10, 40))))
+    records, interp = run_trace(path, 400)
+    assert set(interp.runners) == {"a1.c", "a1.r", "a2.c", "a2.r"}
+    for sub, every in (("a1.c", 10), ("a2.c", 40)):
+        seen = [r["memory"]["seen"] for r in steps_of(records, sub) if "memory" in r]
+        seen = [s for s in seen if s]
+        assert seen, sub
+        for r in steps_of(records, sub):
+            if "memory" in r and r["memory"]["seen"] and r["behaviour"] == "Wait":
+                # the count r wrote at its last step before this tick
+                assert r["memory"]["seen"] == (r["t_ms"] - 1) // every + 1
+
+
+def test_a_cycle_between_agents_of_the_same_period_has_no_deadlock_and_no_order(tmp_path):
+    # Both hold a token at the start and pass it at every step: each sends in the same tick
+    # as the other, and each reads the other's write of the tick before.
+    path = write_spec(tmp_path, ring(two(10, 10, hold1=1, hold2=1, has2=True)))
+    records, _ = run_trace(path, 100)
+    for sub in ("a1.c", "a2.c"):
+        assert [r["behaviour"] for r in steps_of(records, sub)] == ["Hold", "Take"] * 5
+        sent = [r["writes"]["y_t"]["token"] for r in steps_of(records, sub) if "writes" in r]
+        assert sent == [1, 2, 3, 4, 5]
+    ticks = [(r["t_ms"], r["sub"]) for r in steps_of(records)]
+    assert ticks == sorted(ticks)  # within a tick, in key order
+
+
+def test_agents_at_different_time_steps_run_at_the_gcd(tmp_path):
+    system = load(write_spec(tmp_path, ring(two(20, 30, receptors=(None, 45)))))
+    assert system.base_step_ms == 5
+    interp = Interpreter(system)
+    interp.run(180)
+    assert {k: t["steps"] for k, t in interp.timing().items()} == {
+        "a1.c": 9,
+        "a2.c": 6,
+        "a2.r": 4,
+    }
+
+
+# -- the listing order of agents and subsystems does not change the trace -------------------
+
+SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+NAMES = ("a1", "a2", "b", "left", "z")
+
+
+@st.composite
+def systems(draw):
+    """A ring of 2-3 agents with generated periods, holds, tokens and private receptors,
+    and the same system listed in another order (agents, and subsystems in each agent)."""
+    n = draw(st.integers(2, 3))
+    names = draw(st.lists(st.sampled_from(NAMES), min_size=n, max_size=n, unique=True))
+    has = draw(st.lists(st.booleans(), min_size=n, max_size=n))
+    agents = []
+    for i, name in enumerate(names):
+        agents.append(
+            agent(
+                name,
+                names[i - 1],
+                names[(i + 1) % n],
+                period=draw(st.sampled_from([10, 20, 30])),
+                hold=draw(st.integers(1, 3)),
+                has=has[i],
+                receptor=draw(st.sampled_from([None, 10, 15])),
+            )
+        )
+    order = draw(st.permutations(range(n)))
+    flips = draw(st.lists(st.booleans(), min_size=n, max_size=n))
+    reordered = []
+    for i in order:
+        name, subs = agents[i]
+        items = list(subs.items())
+        reordered.append((name, dict(reversed(items) if flips[i] else items)))
+    return ring(agents), ring(reordered)
+
+
+@SETTINGS
+@given(systems())
+def test_the_listing_order_of_agents_does_not_change_the_trace(case):
+    text, reordered = case
+    with tempfile.TemporaryDirectory() as tmp:
+        records, interp = run_trace(write_spec(Path(tmp), text), 300)
+        again, other = run_trace(write_spec(Path(tmp), reordered, "reordered.yaml"), 300)
+    strip = lambda rs: without_timing(r for r in rs if r["type"] != "header")  # noqa: E731
+    assert strip(records) == strip(again)
+    assert list(interp.runners) == list(other.runners) == sorted(interp.runners)
+    assert {k: dict(r.memory) for k, r in interp.runners.items()} == {
+        k: dict(r.memory) for k, r in other.runners.items()
+    }
+    # Each Take takes the token its peer agent sent last before this tick (a write in the
+    # same tick is not seen): what a step reads is the state before the tick.
+    prev = {
+        r.key: r.sub.inputs["x_t"].peer_key for r in interp.runners.values() if r.sub.name == "c"
+    }
+    sent, taken = hand_overs(records)
+    for t, taker, got in taken:
+        before = [token for t_s, sender, token in sent if sender == prev[taker] and t_s < t]
+        assert before and got == before[-1]
