@@ -6,7 +6,8 @@ of these forms, the first segment deciding which:
 - `scenario.KEY...` — a key of the scenario file the job runs (`scenario.camera.dropout`);
 - a top-level key of the spec (`agents`, `devices`, `plant`, `assumptions`, ...) — a path
   into the spec document as written, list items by index (`...transitions.0.blocks.2`);
-- `SUB.period_ms`, `SUB.memory.FIELD` (its `init`), `SUB.KEY...` — in subsystem SUB;
+- `SUB.period_ms`, `SUB.memory.FIELD` (its `init`), `SUB.KEY...` — in subsystem SUB
+  (`AGENT.SUB` in a spec of several agents, as runs name it: `a2.c.period_ms`);
 - `SUB.BEHAVIOUR.BLOCK.PARAM` — a `params` entry of the block named BLOCK (its `id`,
   `label`, or the function of its `call`) in that behaviour's transition functions;
   BEHAVIOUR `*` means every behaviour that has such a block;
@@ -191,16 +192,20 @@ def _first(exc: SpecError) -> str:
 
 
 # -- resolving a PATH in the spec's data ------------------------------------------------------
-def _subsystems(data: Any) -> dict[str, tuple[str, dict[str, Any]]]:
-    """Subsystem name → (its agent, its mapping), from the raw spec data."""
-    out: dict[str, tuple[str, dict[str, Any]]] = {}
+def _subsystems(data: Any) -> dict[str, tuple[str, str, dict[str, Any]]]:
+    """Subsystem key → (its agent, its name, its mapping), from the raw spec data. The key
+    is the name a run speaks of it by (`ir.Subsystem.key`): its name when the spec has one
+    agent, AGENT.NAME when it has several."""
+    out: dict[str, tuple[str, str, dict[str, Any]]] = {}
     agents = data.get("agents") if isinstance(data, dict) else None
-    for agent, body in (agents or {}).items() if isinstance(agents, dict) else ():
+    agents = agents if isinstance(agents, dict) else {}
+    multi = len(agents) > 1
+    for agent, body in agents.items():
         subs = body.get("subsystems") if isinstance(body, dict) else None
         if isinstance(subs, dict):
             for name, sub in subs.items():
                 if isinstance(sub, dict):
-                    out.setdefault(name, (agent, sub))
+                    out.setdefault(f"{agent}.{name}" if multi else str(name), (agent, name, sub))
     return out
 
 
@@ -223,9 +228,14 @@ def resolve(option: str, text: str, data: Any) -> tuple[str, tuple[Path_, ...]]:
     subsystems = _subsystems(data)
     devices = _devices(data)
     if isinstance(head, str) and head in subsystems:
-        agent, sub = subsystems[head]
-        base: Path_ = ("agents", agent, "subsystems", head)
+        agent, name, sub = subsystems[head]
+        base: Path_ = ("agents", agent, "subsystems", name)
         return "spec", _in_subsystem(where, head, sub, base, segments[1:])
+    qualified = ".".join(map(str, segments[:2])) if len(segments) > 1 else None
+    if qualified in subsystems:  # AGENT.SUB... in a spec of several agents
+        agent, name, sub = subsystems[qualified]
+        base = ("agents", agent, "subsystems", name)
+        return "spec", _in_subsystem(where, qualified, sub, base, segments[2:])
     if isinstance(head, str) and head in devices:
         if len(segments) < 2:
             raise SpecError([_refuse(where, f"name a key of device {head}: {head}.period_ms")])
@@ -519,7 +529,7 @@ def listing(data: Any) -> list[tuple[str, Any]]:
     """Every value of the spec worth varying, by its shortest PATH, with its value now:
     periods, memory fields' initial values, block parameters, device and plant parameters."""
     out: list[tuple[str, Any]] = []
-    for name, (_, sub) in _subsystems(data).items():
+    for name, (_, _, sub) in _subsystems(data).items():
         out.append((f"{name}.period_ms", sub.get("period_ms")))
         memory = sub.get("memory") if isinstance(sub.get("memory"), dict) else {}
         for field_name, f in memory.items():
