@@ -62,7 +62,7 @@ class Builder:
         characters in order, so the place is found by counting those from the scalar's start.
         """
         base = self.doc.locate(path)
-        lines = LINE_BREAK.split(self.doc.text)
+        lines = LINE_BREAK.split(self.doc.text_of(base.file))
         if not 0 < base.line <= len(lines):
             return base
         row, c = base.line - 1, base.col - 1
@@ -82,7 +82,8 @@ class Builder:
                 if not line[c].isspace():
                     if seen == target:
                         after = 1 if wanted >= total else 0  # past the end: just after it
-                        return Location(base.file, row + 1, c + 1 + after)
+                        # replace keeps what an instance's location adds (templates.py)
+                        return dataclasses.replace(base, line=row + 1, col=c + 1 + after)
                     seen += 1
                 c += 1
             row, c = row + 1, 0

@@ -220,6 +220,20 @@ class PropertySpec:
 
 
 @dataclass(frozen=True)
+class Instance:
+    """An agent (or a subsystem, named AGENT.SUBSYSTEM) written as an instance of a template
+    (`redcube.spec.templates`): each parameter with its value as one line of YAML flow
+    text, and whether the instance gave it (else it is the template's default)."""
+
+    name: str
+    kind: str  # "agent" | "subsystem"
+    template: str
+    template_location: Location
+    location: Location
+    values: tuple[tuple[str, str, bool], ...]
+
+
+@dataclass(frozen=True)
 class System:
     """A checked spec."""
 
@@ -233,6 +247,7 @@ class System:
     base_step_ms: int
     facts: tuple[str, ...] = field(default=())
     properties: tuple[PropertySpec, ...] = field(default=())
+    instances: tuple[Instance, ...] = field(default=())
 
     def subsystems(self) -> list[Subsystem]:
         return [s for a in self.agents.values() for s in a.subsystems.values()]

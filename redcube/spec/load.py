@@ -12,6 +12,7 @@ from redcube.spec.build import Builder
 from redcube.spec.check import check_system
 from redcube.spec.model import SpecModel
 from redcube.spec.source import LocatedDoc, load_yaml, validate_model
+from redcube.spec.templates import ExpandedDoc, expand, unfold
 
 
 @dataclass
@@ -67,17 +68,21 @@ def check_spec(path: str | Path, *, load_code: bool = False) -> CheckResult:
 def check_doc(doc: LocatedDoc, *, load_code: bool = False) -> CheckResult:
     """Build and check a spec already read (a file, or an overridden variant of one)."""
     try:
+        doc = expand(doc)  # templates and instances (redcube.spec.templates)
         model = validate_model(SpecModel, doc)
     except SpecError as exc:
-        return CheckResult(doc.file, None, sorted_diagnostics(exc.diagnostics))
+        return CheckResult(doc.file, None, sorted_diagnostics(unfold(exc.diagnostics)))
     builder = Builder(model, doc, load_code=load_code)
     system = builder.build()
     diagnostics = list(builder.diagnostics)
+    if isinstance(doc, ExpandedDoc):
+        diagnostics += doc.warnings
+        system = dataclasses.replace(system, instances=doc.instances)
     if not any(d.severity == "error" for d in diagnostics):
         more, facts = check_system(system)
         diagnostics += more
         system = dataclasses.replace(system, facts=tuple(facts))
-    return CheckResult(doc.file, system, sorted_diagnostics(diagnostics))
+    return CheckResult(doc.file, system, sorted_diagnostics(unfold(diagnostics)))
 
 
 def load_spec(path: str | Path) -> ir.System:

@@ -111,6 +111,12 @@ class LocatedDoc:
     key_locations: dict[Path_, Location] = field(default_factory=dict)
     value_locations: dict[Path_, Location] = field(default_factory=dict)
     text: str = ""
+    texts: dict[str, str] = field(default_factory=dict)
+    """The text of the other files some of the data comes from (templates), by file name."""
+
+    def text_of(self, file: str) -> str:
+        """The text of `file`: this document's, or that of a file its templates come from."""
+        return self.text if file == self.file else self.texts.get(file, "")
 
     def line_text(self, line: int) -> str:
         """The source line `line` (1-based), '' when out of range."""

@@ -1,0 +1,861 @@
+"""Templates and instances: an agent or a subsystem written once and instantiated many times.
+
+A pre-pass on the located YAML document, before the pydantic models see it. The spec's
+`templates:` section defines each template: its parameters (`params:`, each with a type or
+a default, and a meaning) and its body (`agent:` or `subsystem:`, and the `devices:` every
+instance declares), or names a template of another file (`file:`, `template:`). An agent
+or a subsystem written `{instance_of: NAME, with: {PARAM: VALUE, ...}}` is replaced by the
+template's body, in which a value written `${PARAM}` becomes the parameter's value with its
+type, and `${PARAM}` inside a longer text becomes the value's text. Mapping keys are
+substituted too, so an instance can name its own subsystems and devices.
+
+The expansion is pure data: no code runs, substituted values are not read again for
+`${...}` (so it always ends), and it is bounded (MAX_INSTANCES, MAX_EXPANDED_NODES,
+MAX_INSTANCE_DEPTH, MAX_TEMPLATE_FILES, MAX_PARAMS). Every node of an expanded body keeps
+the place of its definition, as an `InstanceLocation` that also names the instance;
+`unfold` turns that into the plain place plus "in instance NAME (file:line:col)" in the
+message, once every diagnostic is known.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import re
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import Field
+
+from redcube.errors import Diagnostic, Location, SpecError
+from redcube.spec import ir
+from redcube.spec.model import IDENT, AgentModel, Ident, SpecModel, SubsystemModel, _Strict
+from redcube.spec.source import LocatedDoc, did_you_mean, load_yaml
+from redcube.spec.types import pose_from_yaml
+
+MAX_INSTANCES = 256
+"""Instances in one spec, agents and subsystems together (nested ones included)."""
+MAX_EXPANDED_NODES = 50_000
+"""Nodes of the spec once its instances are expanded (the same bound as the file's own)."""
+MAX_INSTANCE_DEPTH = 8
+"""Instances inside template bodies nested deeper than this are refused."""
+MAX_TEMPLATE_FILES = 16
+"""Files read for their templates, the spec itself not counted."""
+MAX_PARAMS = 64
+"""Parameters of one template."""
+
+ParamType = Literal["name", "text", "number", "int", "bool", "pose", "list", "mapping", "any"]
+PARAM_TYPES: tuple[str, ...] = typing.get_args(ParamType)
+Path_ = tuple[str | int, ...]
+_WHOLE = re.compile(r"^\$\{([^{}]*)\}$")
+_PLACE = re.compile(r"\$\$\{|\$\{([^{}]*)\}")
+_IDENT = re.compile(IDENT)
+_TEMPLATE_KEYS = ("meaning", "params", "agent", "subsystem", "devices", "file", "template")
+_PARAM_KEYS = ("type", "default", "meaning")
+_INSTANCE_KEYS = ("instance_of", "with", "meaning")
+
+
+@dataclass(frozen=True, order=True)
+class InstanceLocation(Location):
+    """A place in a template's definition, reached through an instance (`via` says which)."""
+
+    via: str = ""
+
+
+def plain(location: Location) -> Location:
+    return Location(location.file, location.line, location.col)
+
+
+def unfold(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    """Diagnostics with plain locations; what an InstanceLocation adds goes into the message."""
+    out = []
+    for d in diagnostics:
+        if isinstance(d.location, InstanceLocation) and d.location.via:
+            d = Diagnostic(plain(d.location), f"{d.message} ({d.location.via})", d.severity,
+                           d.hint)
+        out.append(d)
+    return out
+
+
+# -- the schema of the source format -------------------------------------------------------
+
+
+class ParamModel(_Strict):
+    """A template's parameter (the expansion checks these; the model gives the schema)."""
+
+    type: ParamType | None = Field(
+        None, description="the value's type; taken from the default when omitted"
+    )
+    default: Any = Field(None, description="the value when an instance gives none")
+    meaning: str = Field(description="what the parameter sets, in words")
+
+
+class TemplateModel(_Strict):
+    """A template: parameters and a body, or a template of another file."""
+
+    meaning: str | None = None
+    params: dict[Ident, ParamModel] = Field(default_factory=dict)
+    agent: dict[str, Any] | None = Field(None, description="an agent's body, with ${PARAM}s")
+    subsystem: dict[str, Any] | None = Field(None, description="a subsystem's body")
+    devices: dict[str, Any] | None = Field(None, description="devices each instance declares")
+    file: str | None = Field(None, description="take the template from this file")
+    template: Ident | None = Field(None, description="its name there (default: the same)")
+
+
+class InstanceModel(_Strict):
+    """An agent or subsystem that is an instance of a template."""
+
+    instance_of: Ident = Field(description="the template")
+    with_: dict[Ident, Any] = Field(default_factory=dict, alias="with",
+                                    description="parameter -> value")
+    meaning: str | None = None
+
+
+class SourceAgentModel(AgentModel):
+    subsystems: dict[Ident, SubsystemModel | InstanceModel] = Field(  # type: ignore[assignment]
+        min_length=1
+    )
+
+
+class SourceSpecModel(SpecModel):
+    """The spec as written: SpecModel, with templates and instances (for the JSON Schema)."""
+
+    templates: dict[Ident, TemplateModel] = Field(
+        default_factory=dict, description="agents and subsystems written once"
+    )
+    agents: dict[Ident, SourceAgentModel | InstanceModel] = Field(  # type: ignore[assignment]
+        min_length=1
+    )
+
+
+# -- reading templates ---------------------------------------------------------------------
+
+
+@dataclass
+class _Src:
+    """Where a piece of data stands: the location tables it was read with, and its path."""
+
+    keys: Mapping[Path_, Location]
+    values: Mapping[Path_, Location]
+    path: Path_
+    file: str
+
+    def value(self, rel: Path_ = ()) -> Location:
+        path = self.path + rel
+        while True:
+            if path in self.values:
+                return self.values[path]
+            if not path:
+                return Location(self.file, 1, 1)
+            path = path[:-1]
+
+    def key(self, rel: Path_ = ()) -> Location:
+        path = self.path + rel
+        return self.keys.get(path) or self.value(rel)
+
+    def at(self, *rel: str | int) -> _Src:
+        return _Src(self.keys, self.values, self.path + rel, self.file)
+
+
+@dataclass
+class _Param:
+    name: str
+    type: str | None
+    has_default: bool
+    default: Any
+    src: _Src  # the default's place
+    meaning: str = ""
+
+
+@dataclass
+class _Template:
+    name: str
+    kind: str  # "agent" | "subsystem"
+    params: dict[str, _Param]
+    body: Any
+    body_src: _Src
+    devices: dict[str, Any] | None
+    devices_src: _Src | None
+    where: Location  # the template's name in its file
+    namespace: dict[str, _Template] = field(repr=False, default_factory=dict)
+
+
+@dataclass
+class ExpandedDoc(LocatedDoc):
+    """A document with its instances expanded, and what each instance set."""
+
+    instances: tuple[ir.Instance, ...] = ()
+    warnings: tuple[Diagnostic, ...] = ()
+
+
+class _Reader:
+    """Reads the templates of the spec and of the files it imports them from."""
+
+    def __init__(self, root: Path | None) -> None:
+        self.root = root
+        self.errors: list[Diagnostic] = []
+        self.files: dict[Path, dict[str, _Template] | None] = {}
+        self.texts: dict[str, str] = {}
+
+    def error(self, where: Location, message: str, hint: str | None = None) -> None:
+        self.errors.append(Diagnostic(where, message, hint=hint))
+
+    def namespace(self, doc: LocatedDoc, chain: tuple[Path, ...]) -> dict[str, _Template]:
+        """The templates a document defines or imports (empty when it has none)."""
+        data = doc.data if isinstance(doc.data, dict) else {}
+        section = data.get("templates")
+        src = _Src(doc.key_locations, doc.value_locations, ("templates",), doc.file)
+        names: dict[str, _Template] = {}
+        if section is None:
+            return names
+        if not isinstance(section, dict):
+            self.error(src.value(), "templates: expected a mapping of template names",
+                       hint="templates: {NAME: {params: ..., agent: ...}}")
+            return names
+        for name, raw in section.items():
+            where = src.key((name,))
+            if not _IDENT.match(name):
+                self.error(where, f"'{name[:60]}' is not a name: letters, digits and _, "
+                                  "not starting with a digit")
+                continue
+            if not isinstance(raw, dict):
+                self.error(src.value((name,)), f"template '{name}': expected a mapping",
+                           hint="give 'params' and 'agent' (or 'subsystem'), or 'file'")
+                continue
+            template = self.template(name, raw, src.at(name), where, doc, chain)
+            if template is not None:
+                names[name] = template
+        for t in names.values():
+            if not t.namespace:
+                t.namespace = names
+        return names
+
+    def template(self, name: str, raw: dict[str, Any], src: _Src, where: Location,
+                 doc: LocatedDoc, chain: tuple[Path, ...]) -> _Template | None:
+        ok = True
+        for key in raw:
+            if key not in _TEMPLATE_KEYS:
+                self.error(src.key((key,)), f"unknown key '{key}' in template '{name}'",
+                           hint=did_you_mean(key, _TEMPLATE_KEYS)
+                           or f"allowed keys: {', '.join(_TEMPLATE_KEYS)}")
+                ok = False
+        if "file" in raw:
+            extra = [k for k in ("params", "agent", "subsystem", "devices") if k in raw]
+            if extra:
+                self.error(src.key((extra[0],)),
+                           f"template '{name}' comes from a file; '{extra[0]}' is not used",
+                           hint="a template taken from a file is used as it is defined there")
+                return None
+            return self.imported(name, raw, src, doc, chain) if ok else None
+        kinds = [k for k in ("agent", "subsystem") if k in raw]
+        if len(kinds) != 1:
+            self.error(src.key(kinds[1:2]) if len(kinds) > 1 else where,
+                       f"template '{name}' has " + ("both 'agent' and 'subsystem'" if kinds
+                                                    else "no body"),
+                       hint="give exactly one of 'agent' and 'subsystem' (or 'file')")
+            return None
+        kind = kinds[0]
+        body = raw[kind]
+        if not isinstance(body, dict):
+            self.error(src.value((kind,)), f"template '{name}': '{kind}' must be a mapping")
+            return None
+        devices = raw.get("devices")
+        if devices is not None and not isinstance(devices, dict):
+            self.error(src.value(("devices",)), f"template '{name}': 'devices' must be a mapping")
+            return None
+        if "meaning" in raw and not isinstance(raw["meaning"], str):
+            self.error(src.value(("meaning",)), "meaning: expected text")
+            ok = False
+        params = self.params(name, raw.get("params", {}), src.at("params"))
+        if params is None or not ok:
+            return None
+        used: set[str] = set()
+        self.scan(body, src.at(kind), params, used)
+        if devices is not None:
+            self.scan(devices, src.at("devices"), params, used)
+        for p in params.values():
+            if p.name not in used:
+                self.errors.append(Diagnostic(
+                    src.key(("params", p.name)), f"parameter '{p.name}' of template "
+                    f"'{name}' is never used", "warning",
+                    f"write ${{{p.name}}} where its value goes, or remove it"))
+        return _Template(name, kind, params, body, src.at(kind), devices,
+                         src.at("devices") if devices is not None else None, where)
+
+    def params(self, name: str, raw: Any, src: _Src) -> dict[str, _Param] | None:
+        if not isinstance(raw, dict):
+            self.error(src.value(), f"template '{name}': 'params' must be a mapping",
+                       hint="params: {NAME: {type: ..., default: ..., meaning: ...}}")
+            return None
+        if len(raw) > MAX_PARAMS:
+            self.error(src.value(), f"template '{name}' has {len(raw)} parameters, more than "
+                                    f"the limit of {MAX_PARAMS}")
+            return None
+        out: dict[str, _Param] = {}
+        for pname, spec in raw.items():
+            psrc = src.at(pname)
+            if not _IDENT.match(pname):
+                self.error(psrc.key(), f"'{pname[:60]}' is not a name: letters, digits and _, "
+                                       "not starting with a digit")
+                continue
+            if not isinstance(spec, dict):
+                self.error(psrc.value(), f"parameter '{pname}': expected a mapping",
+                           hint=f"{pname}: {{type: name, meaning: ...}}")
+                continue
+            bad = [k for k in spec if k not in _PARAM_KEYS]
+            if bad:
+                self.error(psrc.key((bad[0],)), f"unknown key '{bad[0]}' in parameter '{pname}'",
+                           hint=did_you_mean(bad[0], _PARAM_KEYS)
+                           or f"allowed keys: {', '.join(_PARAM_KEYS)}")
+                continue
+            if not isinstance(spec.get("meaning"), str):
+                self.error(psrc.value(("meaning",)) if "meaning" in spec else psrc.key(),
+                           f"parameter '{pname}' needs a 'meaning' (text)",
+                           hint="say in words what the parameter sets")
+                continue
+            kind = spec.get("type")
+            if kind is not None and kind not in PARAM_TYPES:
+                self.error(psrc.value(("type",)), f"unknown parameter type '{str(kind)[:40]}'",
+                           hint=did_you_mean(str(kind), PARAM_TYPES)
+                           or f"the types: {', '.join(PARAM_TYPES)}")
+                continue
+            has_default = "default" in spec
+            if kind is None and not has_default:
+                self.error(psrc.key(), f"parameter '{pname}' has neither a type nor a default",
+                           hint="give 'type' (an instance must then set it) or 'default'")
+                continue
+            if kind is None:
+                kind = _type_of(spec["default"])
+            param = _Param(pname, kind, has_default, spec.get("default"), psrc.at("default"),
+                           spec["meaning"])
+            if has_default:
+                problem = conforms(kind, spec["default"])
+                if problem is not None:
+                    self.error(psrc.value(("default",)), f"default of '{pname}': {problem}")
+                    continue
+            out[pname] = param
+        return out if len(out) == len(raw) else None
+
+    def scan(self, value: Any, src: _Src, params: dict[str, _Param], used: set[str],
+             rel: Path_ = ()) -> None:
+        """Every ${...} of a body names a parameter (checked once per template)."""
+        if isinstance(value, dict):
+            for k, v in value.items():
+                self.scan_text(k, src.key(rel + (k,)), params, used)
+                self.scan(v, src, params, used, rel + (k,))
+        elif isinstance(value, list):
+            for i, v in enumerate(value):
+                self.scan(v, src, params, used, rel + (i,))
+        elif isinstance(value, str):
+            self.scan_text(value, src.value(rel), params, used)
+
+    def scan_text(self, text: str, where: Location, params: dict[str, _Param],
+                  used: set[str]) -> None:
+        for m in _PLACE.finditer(text):
+            if m.group(0) == "$${":
+                continue
+            name = m.group(1)
+            if not _IDENT.match(name):
+                self.error(where, f"'${{{name[:40]}}}' does not name a parameter",
+                           hint="write ${NAME}, or $${ for a literal ${")
+            elif name not in params:
+                self.error(where, f"'${{{name}}}' names no parameter of the template",
+                           hint=did_you_mean(name, params)
+                           or (f"the parameters: {', '.join(params)}" if params
+                               else "declare it under 'params'"))
+            else:
+                used.add(name)
+
+    def imported(self, name: str, raw: dict[str, Any], src: _Src, doc: LocatedDoc,
+                 chain: tuple[Path, ...]) -> _Template | None:
+        text = raw["file"]
+        if not isinstance(text, str):
+            self.error(src.value(("file",)), "file: expected the name of a .yaml file")
+            return None
+        wanted = raw.get("template", name)
+        if not isinstance(wanted, str):
+            self.error(src.value(("template",)), "template: expected a template's name")
+            return None
+        path = self.resolve(text, src.value(("file",)), doc)
+        if path is None:
+            return None
+        if path in chain:
+            self.error(src.value(("file",)), f"template file '{text}' takes its templates "
+                       "from itself", hint="a file may not import templates in a cycle")
+            return None
+        if len(chain) > MAX_INSTANCE_DEPTH:
+            self.error(src.value(("file",)), f"template files nested more than "
+                                             f"{MAX_INSTANCE_DEPTH} deep")
+            return None
+        if path not in self.files:
+            if len(self.files) >= MAX_TEMPLATE_FILES:
+                self.error(src.value(("file",)), f"more than {MAX_TEMPLATE_FILES} template "
+                                                 "files read")
+                return None
+            self.files[path] = None
+            try:
+                other = load_yaml(path, what="template")
+            except SpecError as exc:
+                self.errors += exc.diagnostics
+                return None
+            self.texts[other.file] = other.text
+            self.files[path] = self.namespace(other, chain + (path,))
+        there = self.files[path]
+        if there is None:  # being read (a cycle) or unreadable
+            self.error(src.value(("file",)), f"template file '{text}' takes its templates "
+                       "from itself", hint="a file may not import templates in a cycle")
+            return None
+        if wanted not in there:
+            self.error(src.value(("template",)) if "template" in raw else src.value(("file",)),
+                       f"'{text}' defines no template '{wanted}'",
+                       hint=did_you_mean(wanted, there)
+                       or (f"it defines: {', '.join(there)}" if there else "it has no templates"))
+            return None
+        return there[wanted]
+
+    def resolve(self, text: str, where: Location, doc: LocatedDoc) -> Path | None:
+        """A template file: a .yaml file in the spec's folder or below it (like a scenario)."""
+        if not text.endswith((".yaml", ".yml")):
+            self.error(where, f"template file '{text[:80]}' is not a .yaml file")
+            return None
+        base = Path(doc.file).parent if not doc.file.startswith("<") else Path.cwd()
+        root = (self.root or Path.cwd()).resolve()
+        try:
+            path = (base / text).resolve()
+            inside = path.is_relative_to(root)
+            found = inside and path.is_file()
+        except (OSError, ValueError, RuntimeError) as exc:
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            self.error(where, f"template path is not usable: {reason[:200]}")
+            return None
+        if not inside:
+            self.error(where, "a template file must lie in the spec's folder or below it",
+                       hint="a spec cannot make redcube read any other file")
+            return None
+        if not found:
+            self.error(where, f"template file '{text[:80]}' not found", hint=f"looked for {path}")
+            return None
+        return path
+
+
+def _type_of(value: Any) -> str:
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, (int, float)):
+        return "number"
+    if isinstance(value, str):
+        return "text"
+    if isinstance(value, list):
+        return "list"
+    if isinstance(value, dict):
+        return "mapping"
+    return "any"
+
+
+def conforms(kind: str, value: Any) -> str | None:
+    """Why `value` is not of the parameter type `kind`, or None."""
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    ok = {
+        "name": isinstance(value, str) and bool(_IDENT.match(value)),
+        "text": isinstance(value, str),
+        "number": number,
+        "int": isinstance(value, int) and not isinstance(value, bool),
+        "bool": isinstance(value, bool),
+        "list": isinstance(value, list),
+        "mapping": isinstance(value, dict),
+        "any": value is not None,
+    }
+    if kind == "pose":
+        try:
+            pose_from_yaml(value)
+        except (ValueError, TypeError) as exc:
+            return f"expected a pose, {exc}"
+        return None
+    if ok[kind]:
+        return None
+    words = {
+        "name": "a name (letters, digits and _, not starting with a digit)",
+        "text": "text",
+        "number": "a number",
+        "int": "a whole number",
+        "bool": "true or false",
+        "list": "a list",
+        "mapping": "a mapping",
+        "any": "a value",
+    }
+    return f"expected {words[kind]}, got {_shown(value)}"
+
+
+def _shown(value: Any) -> str:
+    if value is None:
+        return "nothing (null)"
+    text = json.dumps(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+# -- expanding -----------------------------------------------------------------------------
+
+
+class _TooBig(Exception):
+    pass
+
+
+@dataclass
+class _Ctx:
+    """One instance being expanded."""
+
+    name: str
+    template: _Template
+    via: str
+    args: dict[str, tuple[Any, _Src, bool]]  # param -> (value, where it is written, given)
+
+
+class _Expander:
+    def __init__(self, doc: LocatedDoc, reader: _Reader) -> None:
+        self.doc = doc
+        self.reader = reader
+        self.errors = reader.errors
+        self.keys: dict[Path_, Location] = {}
+        self.values: dict[Path_, Location] = {}
+        self.nodes = 0
+        self.count = 0
+        self.instances: list[ir.Instance] = []
+        self.devices: dict[str, Any] = {}
+        self.first_instance: Location | None = None
+
+    def error(self, where: Location, message: str, hint: str | None = None) -> None:
+        self.errors.append(Diagnostic(where, message, hint=hint))
+
+    def out_src(self, path: Path_) -> _Src:
+        return _Src(self.keys, self.values, path, self.doc.file)
+
+    # the whole document
+    def run(self, namespace: dict[str, _Template]) -> dict[str, Any]:
+        data = self.doc.data
+        for path, loc in self.doc.key_locations.items():
+            if path[:1] != ("templates",):
+                self.keys[path] = loc
+        for path, loc in self.doc.value_locations.items():
+            if path[:1] != ("templates",):
+                self.values[path] = loc
+        out = {k: v for k, v in data.items() if k != "templates"}
+        agents = out.get("agents")
+        if not isinstance(agents, dict):
+            return out
+        self.devices = dict(out.get("devices") or {}) if isinstance(out.get("devices"),
+                                                                    dict) else {}
+        new_agents: dict[str, Any] = {}
+        for name, agent in agents.items():
+            path = ("agents", name)
+            if _is_instance(agent):
+                new_agents[name] = self.instance(name, agent, self.out_src(path), path,
+                                                 namespace, "agent", ())
+            else:
+                new_agents[name] = self.subsystems_of(name, agent, path, namespace, ())
+        out["agents"] = new_agents
+        if self.devices or "devices" in out:
+            out["devices"] = self.devices
+        return out
+
+    def subsystems_of(self, agent_name: str, agent: Any, path: Path_,
+                      namespace: dict[str, _Template], stack: tuple[str, ...]) -> Any:
+        """An agent body with its subsystem instances expanded."""
+        if not isinstance(agent, dict) or not isinstance(agent.get("subsystems"), dict):
+            return agent
+        subs: dict[str, Any] = {}
+        for sname, sub in agent["subsystems"].items():
+            spath = path + ("subsystems", sname)
+            if _is_instance(sub):
+                subs[sname] = self.instance(f"{agent_name}.{sname}", sub, self.out_src(spath),
+                                            spath, namespace, "subsystem", stack)
+            else:
+                subs[sname] = sub
+        return {**agent, "subsystems": subs}
+
+    # one instance
+    def instance(self, name: str, raw: dict[str, Any], src: _Src, out: Path_,
+                 namespace: dict[str, _Template], kind: str, stack: tuple[str, ...]) -> Any:
+        where = src.key()
+        self.count += 1
+        if self.count > MAX_INSTANCES:
+            self.error(where, f"more than {MAX_INSTANCES} instances in the spec",
+                       hint="an instance inside a template counts once for each of its uses")
+            raise _TooBig
+        for key in raw:
+            if key not in _INSTANCE_KEYS:
+                self.error(src.key((key,)), f"unknown key '{key}' in instance '{name}'",
+                           hint=did_you_mean(key, _INSTANCE_KEYS)
+                           or "an instance takes its body from the template; what differs is "
+                              "given in 'with'")
+                return None
+        tname = raw["instance_of"]
+        if not isinstance(tname, str) or tname not in namespace:
+            shown = tname if isinstance(tname, str) else _shown(tname)
+            self.error(src.value(("instance_of",)), f"unknown template '{str(shown)[:60]}'",
+                       hint=(did_you_mean(shown, namespace) if isinstance(shown, str) else None)
+                       or (f"the templates: {', '.join(namespace)}" if namespace
+                           else "define it under 'templates'"))
+            return None
+        template = namespace[tname]
+        if template.kind != kind:
+            self.error(src.value(("instance_of",)),
+                       f"'{tname}' is {'an' if template.kind == 'agent' else 'a'} "
+                       f"{template.kind} template; '{name}' is {'an' if kind == 'agent' else 'a'}"
+                       f" {kind}", hint=f"instantiate a {kind} template here")
+            return None
+        key = f"{template.where}:{tname}"
+        if key in stack:
+            self.error(src.value(("instance_of",)),
+                       f"template '{tname}' instantiates itself ("
+                       + " -> ".join([*(s.rsplit(":", 1)[1] for s in stack), tname]) + ")",
+                       hint="a template's body may not be an instance of itself")
+            return None
+        if len(stack) >= MAX_INSTANCE_DEPTH:
+            self.error(where, f"instances nested more than {MAX_INSTANCE_DEPTH} deep")
+            return None
+        args = self.arguments(name, raw, src, template)
+        if args is None:
+            return None
+        via = f"in instance {name} ({plain(where)})"
+        if isinstance(where, InstanceLocation) and where.via:
+            via += f", {where.via}"
+        ctx = _Ctx(name, template, via, args)
+        self.instances.append(ir.Instance(
+            name, kind, tname, plain(template.where), plain(where),
+            tuple((p, _flow(v), given) for p, (v, _, given) in args.items())))
+        body = self.substitute(template.body, template.body_src, (), out, ctx)
+        if "meaning" in raw and isinstance(body, dict):
+            body["meaning"] = raw["meaning"]
+            self.keys[out + ("meaning",)] = src.key(("meaning",))
+            self.values[out + ("meaning",)] = src.value(("meaning",))
+        if template.devices is not None and template.devices_src is not None:
+            self.add_devices(template, ctx)
+        inner = (*stack, key)
+        if _is_instance(body):
+            return self.instance(name, body, self.out_src(out), out, template.namespace, kind,
+                                 inner)
+        if kind == "agent":
+            return self.subsystems_of(name, body, out, template.namespace, inner)
+        return body
+
+    def arguments(self, name: str, raw: dict[str, Any], src: _Src, template: _Template
+                  ) -> dict[str, tuple[Any, _Src, bool]] | None:
+        given = raw.get("with", {})
+        if not isinstance(given, dict):
+            self.error(src.value(("with",)), "with: expected a mapping of parameter values",
+                       hint="with: {PARAM: VALUE, ...}")
+            return None
+        ok = True
+        args: dict[str, tuple[Any, _Src, bool]] = {}
+        for pname, value in given.items():
+            if pname not in template.params:
+                self.error(src.key(("with", pname)),
+                           f"template '{template.name}' has no parameter '{pname}'",
+                           hint=did_you_mean(pname, template.params)
+                           or (f"its parameters: {', '.join(template.params)}"
+                               if template.params else "it has no parameters"))
+                ok = False
+                continue
+            param = template.params[pname]
+            problem = conforms(param.type or "any", value)
+            if problem is not None:
+                self.error(src.value(("with", pname)), f"{pname}: {problem}",
+                           hint=f"parameter '{pname}' of template '{template.name}' is of type "
+                                f"{param.type}")
+                ok = False
+                continue
+            args[pname] = (value, src.at("with", pname), True)
+        for param in template.params.values():
+            if param.name in args or param.name in given:
+                continue
+            if not param.has_default:
+                self.error(src.key(), f"instance '{name}' does not set parameter "
+                                      f"'{param.name}' of template '{template.name}'",
+                           hint=f"add '{param.name}: VALUE' under 'with' ({param.type}: "
+                                f"{param.meaning}); it has no default")
+                ok = False
+                continue
+            args[param.name] = (param.default, param.src, False)
+        # in the template's order, as the description lists them
+        return {p: args[p] for p in template.params if p in args} if ok else None
+
+    def add_devices(self, template: _Template, ctx: _Ctx) -> None:
+        """The devices of the template, named for this instance, join the spec's."""
+        assert template.devices is not None and template.devices_src is not None
+        src = template.devices_src
+        for key, device in template.devices.items():
+            kwhere = src.key((key,))
+            name = self.key_text(key, kwhere, ctx)
+            if name is None:
+                continue
+            if name in self.devices:
+                first = self.keys.get(("devices", name))
+                self.error(self.at(kwhere, ctx), f"device '{name}' is declared twice"
+                           + (f" (first at {plain(first)})" if first else ""),
+                           hint="give each instance its own device names (a parameter)")
+                continue
+            self.keys[("devices", name)] = self.at(kwhere, ctx)
+            self.devices[name] = self.substitute(device, src, (key,), ("devices", name), ctx)
+
+    # substitution
+    def at(self, where: Location, ctx: _Ctx) -> Location:
+        via = ctx.via
+        if isinstance(where, InstanceLocation) and where.via:
+            via = f"{via}, {where.via}"
+        return InstanceLocation(where.file, where.line, where.col, via)
+
+    def grow(self, where: Location) -> None:
+        self.nodes += 1
+        if self.nodes > MAX_EXPANDED_NODES:
+            self.error(where, f"the instances expand to more than {MAX_EXPANDED_NODES} nodes",
+                       hint="each instance copies its template's body; use fewer or smaller")
+            raise _TooBig
+
+    def substitute(self, value: Any, src: _Src, rel: Path_, out: Path_, ctx: _Ctx) -> Any:
+        where = src.value(rel)
+        self.grow(where)
+        self.values[out] = self.at(where, ctx)
+        if isinstance(value, dict):
+            result: dict[str, Any] = {}
+            for k, v in value.items():
+                kwhere = src.key(rel + (k,))
+                nk = self.key_text(k, kwhere, ctx)
+                if nk is None:
+                    continue
+                if nk in result:
+                    self.error(self.at(kwhere, ctx), f"key '{nk}' given twice once the "
+                               "parameters are substituted",
+                               hint="the instance's values make two keys equal")
+                    continue
+                self.keys[out + (nk,)] = self.at(kwhere, ctx)
+                result[nk] = self.substitute(v, src, rel + (k,), out + (nk,), ctx)
+            return result
+        if isinstance(value, list):
+            return [self.substitute(v, src, rel + (i,), out + (i,), ctx)
+                    for i, v in enumerate(value)]
+        if isinstance(value, str):
+            whole = _WHOLE.match(value)
+            if whole is not None:
+                return self.whole(whole.group(1), where, out, ctx)
+            if "$" in value:
+                return self.text(value, where, ctx)
+        return value
+
+    def whole(self, pname: str, where: Location, out: Path_, ctx: _Ctx) -> Any:
+        value, vsrc, given = ctx.args[pname]
+        note = f"{pname} of instance {ctx.name}, put at {plain(where)}"
+        if not given:
+            note = f"the default of {note}"
+        return self.copy(copy.deepcopy(value), vsrc, (), out, note)
+
+    def copy(self, value: Any, src: _Src, rel: Path_, out: Path_, note: str) -> Any:
+        where = src.value(rel)
+        self.grow(where)
+        self.values[out] = InstanceLocation(where.file, where.line, where.col, note)
+        if isinstance(value, dict):
+            for k, v in value.items():
+                kw = src.key(rel + (k,))
+                self.keys[out + (k,)] = InstanceLocation(kw.file, kw.line, kw.col, note)
+                self.copy(v, src, rel + (k,), out + (k,), note)
+        elif isinstance(value, list):
+            for i, v in enumerate(value):
+                self.copy(v, src, rel + (i,), out + (i,), note)
+        return value
+
+    def text(self, value: str, where: Location, ctx: _Ctx) -> str | None:
+        def put(m: re.Match[str]) -> str:
+            if m.group(0) == "$${":
+                return "${"
+            arg = ctx.args[m.group(1)][0]
+            if isinstance(arg, bool):
+                return "true" if arg else "false"
+            if isinstance(arg, (str, int, float)):
+                return str(arg)
+            raise ValueError(m.group(1))
+
+        try:
+            return _PLACE.sub(put, value)
+        except ValueError as exc:
+            pname = str(exc)
+            self.error(self.at(where, ctx), f"${{{pname}}} is {_kind_words(ctx.args[pname][0])}:"
+                       " it can be a whole value, not part of a text",
+                       hint=f"write the value as just ${{{pname}}}")
+            return None
+
+    def key_text(self, key: str, where: Location, ctx: _Ctx) -> str | None:
+        if "$" not in key:
+            return key
+        whole = _WHOLE.match(key)
+        if whole is not None:
+            arg = ctx.args[whole.group(1)][0]
+            if not isinstance(arg, str):
+                self.error(self.at(where, ctx), f"key ${{{whole.group(1)}}} is "
+                           f"{_kind_words(arg)}; a key must be a name",
+                           hint="give the parameter a name as its value")
+                return None
+        return self.text(key, where, ctx)
+
+
+def _kind_words(value: Any) -> str:
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, dict):
+        return "a mapping"
+    if value is None:
+        return "null"
+    return _shown(value)
+
+
+def _flow(value: Any) -> str:
+    """A value as one line of YAML flow text (for the description)."""
+    text = json.dumps(value, separators=(", ", ": "))
+    if isinstance(value, str) and _IDENT.match(value):
+        return value
+    return text if len(text) <= 120 else text[:117] + "..."
+
+
+def _is_instance(value: Any) -> bool:
+    return isinstance(value, dict) and "instance_of" in value
+
+
+def _has_instances(data: dict[str, Any]) -> bool:
+    agents = data.get("agents")
+    if not isinstance(agents, dict):
+        return False
+    for agent in agents.values():
+        if _is_instance(agent):
+            return True
+        subs = agent.get("subsystems") if isinstance(agent, dict) else None
+        if isinstance(subs, dict) and any(_is_instance(s) for s in subs.values()):
+            return True
+    return False
+
+
+def expand(doc: LocatedDoc) -> LocatedDoc:
+    """The document with its instances expanded (the same document when it has none).
+
+    Raises SpecError with every problem found in the templates and the instances; the
+    diagnostics may carry InstanceLocations (see `unfold`).
+    """
+    data = doc.data
+    if not isinstance(data, dict) or ("templates" not in data and not _has_instances(data)):
+        return doc
+    root = Path(doc.file).resolve().parent if not doc.file.startswith("<") else None
+    reader = _Reader(root)
+    namespace = reader.namespace(doc, (Path(doc.file).resolve(),) if root else ())
+    if any(d.severity == "error" for d in reader.errors):
+        raise SpecError(reader.errors)
+    expander = _Expander(doc, reader)
+    try:
+        out = expander.run(namespace)
+    except _TooBig:
+        raise SpecError(reader.errors) from None
+    if any(d.severity == "error" for d in reader.errors):
+        raise SpecError(reader.errors)
+    return ExpandedDoc(out, doc.file, expander.keys, expander.values, doc.text,
+                       texts={**doc.texts, **reader.texts},
+                       instances=tuple(expander.instances),
+                       warnings=tuple(d for d in reader.errors if d.severity == "warning"))
