@@ -4,10 +4,11 @@ The agent's only channels are the device interfaces: `apply_effector` / `read_ef
 (the real effector E1) and `read_camera` (the real receptor R1). Everything else here
 (cube records, summary, ground-truth poses, belt speed) is for scoring, tests and videos.
 
-Randomness: one generator seeded from the scenario seed (or the override) spawns three
-independent streams, for the belt speed, the cubes and the camera faults; so the cube
-sequence and the belt speed depend on the seed alone, never on how often the camera is
-read, and no global random state is touched.
+Randomness: one generator seeded from the scenario seed (or the override) spawns four
+independent streams, for the belt speed, the cubes, the camera faults and the faults of the
+world (redcube/plant/faults.py); so the cube sequence and the belt speed depend on the seed
+alone, never on how often the camera is read or on which faults are injected, and no global
+random state is touched.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ from redcube.plant.belt import Belt, BeltSpeed
 from redcube.plant.camera import Camera, side_projection, side_view
 from redcube.plant.config import CellConfig
 from redcube.plant.cubes import CubeDraw, CubeRecord, create_cube_body, draw_cube
-from redcube.plant.scenario import Scenario, cubes_reach_m
+from redcube.plant.faults import FaultInjector
+from redcube.plant.scenario import Scenario, cubes_reach_m, fault_problems
 from redcube.plant.scene import (
     CONTAINER_RGBA,
     DT_S,
@@ -58,7 +60,7 @@ class ConveyorCell:
         self.scenario = scenario or Scenario()
         self.seed = self.scenario.seed if seed is None else int(seed)
         _check_fits(self.config, self.scenario)
-        belt_rng, cube_rng, camera_rng = np.random.default_rng(self.seed).spawn(3)
+        belt_rng, cube_rng, camera_rng, fault_rng = np.random.default_rng(self.seed).spawn(4)
         self.client = connect(gui)
         configure(self.client, self.config.physics)
         self.floor = add_floor(self.client)
@@ -78,6 +80,17 @@ class ConveyorCell:
         self.belt.set_speed(self.speed.value)
         container = Container(self.config.container)
         self.scorer = Scorer(self.client, self.arm, self.belt, container, DT_S)
+        self.faults = FaultInjector(
+            self.scenario.faults,
+            self.scenario.duration_s,
+            fault_rng,
+            self.client,
+            [self.arm],
+            self.belt,
+            self.scorer,
+            self.config.physics.gravity,
+        )
+        """The scenario's faults of the world (redcube/plant/faults.py)."""
         self._cube_rng = cube_rng
         self._next: CubeDraw = draw_cube(self.scenario.cubes, cube_rng)
         self._next_at_travel = 0.0
@@ -92,6 +105,7 @@ class ConveyorCell:
             ("arm_command", self.arm.actuate),
             ("spawning", self._spawn_due),
             ("physics", self._simulate),
+            ("faults", self._inject_faults),
             ("belt", self._move_belt),
             ("scoring", self._score),
         )
@@ -148,8 +162,11 @@ class ConveyorCell:
         p.stepSimulation(physicsClientId=self.client)
         self.tick += 1
 
+    def _inject_faults(self) -> None:
+        self.faults.step(self.time_s)
+
     def _move_belt(self) -> None:
-        self.belt.advance(DT_S, self.speed.advance(DT_S))
+        self.belt.advance(DT_S, self.faults.belt_speed(self.speed.advance(DT_S)))
 
     def _score(self) -> None:
         self.scorer.update(self.time_s)
@@ -206,10 +223,13 @@ class ConveyorCell:
         return self.profile.time("arm_read", self.arm.read)
 
     def read_camera(self) -> np.ndarray | None:
-        """Real receptor output: the RGB frame rendered now, or None if it is lost."""
+        """Real receptor output: the RGB frame rendered now, or None if it is lost (a
+        blackout's black frame, or a freeze's last frame again, when the scenario says)."""
+        device = self.camera
+        shape = (device.cfg.height, device.cfg.width, 3)
         if self.profile is None:
-            return self.camera.read()
-        return self.profile.time("camera", self.camera.read)
+            return self.faults.frame(device.read, shape, device)
+        return self.profile.time("camera", lambda: self.faults.frame(device.read, shape, device))
 
     def camera_intrinsics(self) -> np.ndarray:
         """The camera's 3x3 pinhole matrix K."""
@@ -281,6 +301,7 @@ class ConveyorCell:
             "non_targets_spawned": len(others),
             "non_targets_binned": sum(c.outcome == "binned" for c in others),
             "camera": self.camera.stats(),
+            "faults": self.faults.summary(),
             "cubes": [c.as_dict() for c in self.cubes],
         }
 
@@ -315,7 +336,9 @@ class StepProfile:
 
 
 def _check_fits(config: CellConfig, scenario: Scenario) -> None:
-    """Refuse a scenario whose cubes would not fit on this belt."""
+    """Refuse a scenario whose cubes would not fit on this belt, or whose faults cannot be."""
+    for _, message, hint in fault_problems(scenario):
+        raise ValueError(f"{message} ({hint})")
     reach = cubes_reach_m(scenario)
     if reach > config.belt.width / 2:
         raise ValueError(

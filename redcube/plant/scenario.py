@@ -1,9 +1,12 @@
-"""The scenario file: what the world does to the cell (belt speed, the cubes, camera faults).
+"""The scenario file: what the world does to the cell (belt speed, the cubes, camera faults,
+the faults of the world).
 
 A scenario is user input, so it is loaded through the project's located YAML loader and
 validated by strict pydantic models: unknown keys, out-of-range numbers and inconsistent
 ranges are reported with `file:line:col`. Every field has a default; the defaults are
-exactly `specs/scenarios/default.yaml`.
+exactly `specs/scenarios/default.yaml`. What a `faults` entry means as a whole (a rate that
+would fault the world all the time, a duration or a time beyond the run) is checked by
+`fault_problems`, located by `load_scenario_doc`, with a hint.
 """
 
 from __future__ import annotations
@@ -190,14 +193,208 @@ class CameraFaults(_Strict):
     dropout: float = Field(default=0.0, ge=0.0, lt=1.0)
 
 
+MAX_FAULT_RATE_PER_MIN = 60.0
+"""At most one fault of a kind a second on average."""
+MAX_FAULTED_SHARE = 0.5
+"""A kind that lasts may be active at most half of the time on average (rate × mean duration):
+more and the world is faulted, not the run."""
+MAX_FAULT_TIMES = 1000
+JERK_LIMIT_MPS = SPEED_LIMITS_MPS[1]
+KNOCK_LIMIT_M = 0.2
+
+
+def _range_or_number(value: object) -> object:
+    """A plain number `x` stands for the range `[x, x]`."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return (value, value)
+    if isinstance(value, list):  # strict validation takes a tuple here, not a list
+        return tuple(value)
+    return value
+
+
+class _Timed(_Strict):
+    """When a fault happens: at the listed times (`at`, s) or at random (`rate_per_min`, a
+    Poisson process over the spawn window, from the run's seed). Give exactly one."""
+
+    at: list[float] | None = Field(default=None, max_length=MAX_FAULT_TIMES)
+    rate_per_min: float | None = Field(default=None, gt=0.0, le=MAX_FAULT_RATE_PER_MIN)
+
+    @field_validator("at")
+    @classmethod
+    def _times(cls, value: list[float] | None) -> list[float] | None:
+        if value is not None:
+            _within("at", value, 0.0, 3600.0)
+        return value
+
+    def ranges(self) -> dict[str, Range]:
+        """This kind's ranges by field name (durations, magnitudes)."""
+        return {}
+
+
+class _Lasting(_Timed):
+    duration_s: Range = (1.0, 1.0)
+    """How long each one lasts (s): a range [min, max] drawn uniformly, or one number."""
+
+    _duration = field_validator("duration_s", mode="before")(_range_or_number)
+
+    @field_validator("duration_s")
+    @classmethod
+    def _check_duration(cls, value: Range) -> Range:
+        _within("duration_s", value, 0.001, 3600.0)
+        return _ordered("duration_s", value)
+
+    def ranges(self) -> dict[str, Range]:
+        return {"duration_s": self.duration_s}
+
+
+class CameraBlackout(_Lasting):
+    """The camera gives black frames for `duration_s`."""
+
+    duration_s: Range = (1.0, 2.0)
+
+
+class FrameFreeze(_Lasting):
+    """The camera gives its last frame again, unchanged, for `duration_s`."""
+
+    duration_s: Range = (0.3, 1.0)
+
+
+class BeltStop(_Lasting):
+    """The belt stops dead for `duration_s`, then runs on at its profile's speed."""
+
+    duration_s: Range = (2.0, 4.0)
+
+
+class BeltJerk(_Lasting):
+    """The belt's speed changes at once by `speed_change_mps` for `duration_s` (the result
+    is kept between 0 and the highest speed a scenario may ask for)."""
+
+    duration_s: Range = (0.2, 0.5)
+    speed_change_mps: Range = (-0.05, 0.05)
+
+    _change = field_validator("speed_change_mps", mode="before")(_range_or_number)
+
+    @field_validator("speed_change_mps")
+    @classmethod
+    def _check_change(cls, value: Range) -> Range:
+        _within("speed_change_mps", value, -JERK_LIMIT_MPS, JERK_LIMIT_MPS)
+        return _ordered("speed_change_mps", value)
+
+    def ranges(self) -> dict[str, Range]:
+        return {"duration_s": self.duration_s, "speed_change_mps": self.speed_change_mps}
+
+
+class GripperSlip(_Timed):
+    """The cube in the gripper slips out and falls: the first cube held at or after the
+    fault's time, once it has been held for `after_s`."""
+
+    after_s: Range = (0.1, 0.3)
+
+    _after = field_validator("after_s", mode="before")(_range_or_number)
+
+    @field_validator("after_s")
+    @classmethod
+    def _check_after(cls, value: Range) -> Range:
+        _within("after_s", value, 0.0, 60.0)
+        return _ordered("after_s", value)
+
+    def ranges(self) -> dict[str, Range]:
+        return {"after_s": self.after_s}
+
+
+class CubeKnock(_Timed):
+    """A cube riding the belt is pushed sideways by about `distance_m` (never off the belt)."""
+
+    distance_m: Range = (0.01, 0.04)
+
+    _distance = field_validator("distance_m", mode="before")(_range_or_number)
+
+    @field_validator("distance_m")
+    @classmethod
+    def _check_distance(cls, value: Range) -> Range:
+        _within("distance_m", value, 0.001, KNOCK_LIMIT_M)
+        return _ordered("distance_m", value)
+
+    def ranges(self) -> dict[str, Range]:
+        return {"distance_m": self.distance_m}
+
+
+class FaultsSpec(_Strict):
+    """The faults of the world, each kind at given times or at a random rate (none by
+    default). See docs/plant.md, "Faults"."""
+
+    camera_blackout: CameraBlackout | None = None
+    frame_freeze: FrameFreeze | None = None
+    gripper_slip: GripperSlip | None = None
+    belt_stop: BeltStop | None = None
+    belt_jerk: BeltJerk | None = None
+    cube_knock: CubeKnock | None = None
+
+    def kinds(self) -> list[tuple[str, _Timed]]:
+        """The kinds given, in the order above (the order their events are drawn in)."""
+        out = []
+        for name in FAULT_KINDS:
+            value = getattr(self, name)
+            if value is not None:
+                out.append((name, value))
+        return out
+
+
+FAULT_KINDS = (
+    "camera_blackout",
+    "frame_freeze",
+    "gripper_slip",
+    "belt_stop",
+    "belt_jerk",
+    "cube_knock",
+)
+
+
 class Scenario(_Strict):
-    """One run's world: seed, spawn window, belt speed profile, cube population, camera faults."""
+    """One run's world: seed, spawn window, belt speed profile, cube population, camera
+    faults, the faults of the world."""
 
     seed: int = Field(default=0, ge=0, lt=2**63)
     duration_s: float = Field(default=60.0, gt=0.0, le=3600.0)
     belt: BeltSpec = BeltSpec()
     cubes: CubesSpec = CubesSpec()
     camera: CameraFaults = CameraFaults()
+    faults: FaultsSpec = FaultsSpec()
+
+
+FaultProblem = tuple[tuple[str | int, ...], str, str]
+"""Where in the scenario (a path), what is wrong, and a hint."""
+
+
+def fault_problems(scenario: Scenario) -> list[FaultProblem]:
+    """What the faults section means that cannot be: each as (path, message, hint)."""
+    out: list[FaultProblem] = []
+    run = scenario.duration_s
+    for name, kind in scenario.faults.kinds():
+        at = ("faults", name)
+        if (kind.at is None) == (kind.rate_per_min is None):
+            out.append((at, f"{name}: give either 'at' (times in s) or 'rate_per_min'",
+                        "'at: [12.5, 40]' for given times, 'rate_per_min: 1' for random ones"))
+            continue
+        for i, t in enumerate(kind.at or ()):
+            if t > run:
+                out.append(((*at, "at", i), f"{name}: time {t} s is after the spawn window "
+                            f"(duration_s {run} s)",
+                            "faults happen while cubes are spawned: give times up to duration_s"))
+        duration = kind.ranges().get("duration_s")
+        if duration is not None and duration[1] > run:
+            out.append(((*at, "duration_s"), f"{name}: a duration of {duration[1]} s is longer "
+                        f"than the run's spawn window ({run} s)",
+                        "make duration_s shorter than duration_s of the scenario"))
+        if duration is not None and kind.rate_per_min is not None:
+            share = kind.rate_per_min / 60.0 * (duration[0] + duration[1]) / 2
+            if share > MAX_FAULTED_SHARE:
+                out.append(((*at, "rate_per_min"), f"{name}: {kind.rate_per_min} a minute of "
+                            f"{(duration[0] + duration[1]) / 2:g} s on average keeps the world "
+                            f"faulted {share:.0%} of the time (at most "
+                            f"{MAX_FAULTED_SHARE:.0%})",
+                            "lower rate_per_min or duration_s"))
+    return out
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -209,9 +406,13 @@ def load_scenario_doc(path: str | Path) -> tuple[Scenario, LocatedDoc]:
     """The scenario and its located document (to place later checks in the file)."""
     doc = load_yaml(path, what="scenario")
     try:
-        return validate_model(Scenario, doc), doc
+        scenario = validate_model(Scenario, doc)
     except SpecError as exc:
         raise SpecError([_with_hint(d, doc) for d in exc.diagnostics]) from None
+    problems = fault_problems(scenario)
+    if problems:
+        raise SpecError([doc.diag(where, text, hint=hint) for where, text, hint in problems])
+    return scenario, doc
 
 
 def cubes_reach_m(scenario: Scenario) -> float:
@@ -238,7 +439,9 @@ def _with_hint(diag: Diagnostic, doc: LocatedDoc) -> Diagnostic:
 def _fields_at(path: tuple[str | int, ...]) -> list[str]:
     """The keys the scenario models allow at a mapping path (list indices are skipped)."""
     model: type[BaseModel] | None = Scenario
-    nested = {("cubes", "colors"): CubeColor}
+    nested: dict[tuple[str, ...], type[BaseModel]] = {("cubes", "colors"): CubeColor}
+    nested.update({("faults", k): FaultsSpec.model_fields[k].annotation.__args__[0]  # type: ignore[union-attr]
+                   for k in FAULT_KINDS})
     names = [p for p in path if isinstance(p, str)]
     for i, name in enumerate(names):
         if model is None:
