@@ -10,6 +10,7 @@ import typer
 
 from redcube.cli.common import EXIT_INVALID, EXIT_OK, out, print_diagnostics
 from redcube.expr.proofs import DEFAULT_TIMEOUT_S, time_limit
+from redcube.spec.check import buffer_line, inter_agent_buffers
 from redcube.spec.load import check_spec
 from redcube.spec.model import SpecModel
 
@@ -59,6 +60,11 @@ def validate(
             counts.append(_count(n_warn, "warning"))
         out.print(f"{path}: valid: {', '.join(counts)}", markup=False)
         if not quiet:
+            links = inter_agent_buffers(system)
+            if links:
+                out.print(f"  inter-agent buffers ({len(links)}):", markup=False)
+                for sub, buf in links:
+                    out.print(f"    {buffer_line(sub, buf)}", markup=False)
             for fact in system.facts:
                 out.print(f"  {fact}", markup=False)
     raise typer.Exit(code)

@@ -667,8 +667,8 @@ class Builder:
                         path,
                         f"a {kind.replace('_', ' ')} exchanges data only inside its agent: "
                         "only control subsystems have buffers to other agents",
-                        hint=f"connect it to agent '{agent}''s control subsystem, and give that "
-                        f"one the buffer to agent '{peer_agent}'",
+                        hint=f"connect it to the control subsystem of agent '{agent}', and give "
+                        f"that one the buffer to agent '{peer_agent}'",
                     )
             elif not names_me:
                 self.error(
@@ -676,7 +676,7 @@ class Builder:
                     f"'{shown}' is a {peer_model.kind.replace('_', ' ')} of agent "
                     f"'{peer_agent}': only control subsystems have buffers to other agents",
                     hint="virtual effectors and receptors stay private to their agent: connect "
-                    f"to agent '{peer_agent}''s control subsystem",
+                    f"to the control subsystem of agent '{peer_agent}'",
                 )
             return None
         side = "output" if direction == "in" else "input"

@@ -108,7 +108,7 @@ def check_subsystem(
     names = ", ".join(b.name for b in behaviours)
     if verdict.proven:
         facts.append(
-            f"{sub.name}: initial conditions of {names} are mutually exclusive and exhaustive "
+            f"{sub.key}: initial conditions of {names} are mutually exclusive and exhaustive "
             f"({_proven_over(verdict.atoms, constants_read(initials, constants), fixed)})"
         )
     else:
@@ -154,7 +154,7 @@ def _selection_failures(
         out.append(
             Diagnostic(
                 where,
-                f"not provable: whether the initial conditions in {sub.name} are mutually "
+                f"not provable: whether the initial conditions in {sub.key} are mutually "
                 f"exclusive: {verdict.overlap.reason}",
                 "warning",
                 _limit_hint(seconds),
@@ -168,7 +168,7 @@ def _selection_failures(
         out.append(
             Diagnostic(
                 loc,
-                f"initial conditions of {both} in {sub.name} are not mutually exclusive: "
+                f"initial conditions of {both} in {sub.key} are not mutually exclusive: "
                 f"{'both' if len(holding) == 2 else 'all'} hold "
                 f"{_when(situation.text(), involved, prover, fixed, 'in every situation')}",
                 "error",
@@ -179,7 +179,7 @@ def _selection_failures(
         out.append(
             Diagnostic(
                 where,
-                f"not provable: whether the initial conditions in {sub.name} are exhaustive: "
+                f"not provable: whether the initial conditions in {sub.key} are exhaustive: "
                 f"{verdict.gap.reason}",
                 "warning",
                 _limit_hint(seconds),
@@ -189,7 +189,7 @@ def _selection_failures(
         out.append(
             Diagnostic(
                 where,
-                f"initial conditions in {sub.name} are not exhaustive: none of "
+                f"initial conditions in {sub.key} are not exhaustive: none of "
                 f"{', '.join(b.name for b in behaviours)} holds "
                 f"{_when(verdict.gap.text(), initials, prover, fixed, 'in any situation')}",
                 "error",
@@ -214,7 +214,7 @@ def _reachability(
             out.append(
                 Diagnostic(
                     where,
-                    f"not provable: whether behaviour {b.name} of {sub.name} is reachable: "
+                    f"not provable: whether behaviour {b.name} of {sub.key} is reachable: "
                     f"{found.reason}",
                     "warning",
                     _limit_hint(seconds),
@@ -225,7 +225,7 @@ def _reachability(
             out.append(
                 Diagnostic(
                     where,
-                    f"behaviour {b.name} of {sub.name} is unreachable: "
+                    f"behaviour {b.name} of {sub.key} is unreachable: "
                     "its initial condition never holds"
                     + (
                         f" (memory that no behaviour writes: {_constants_text(consts, fixed)})"
@@ -258,7 +258,7 @@ def _ending(
         return [
             Diagnostic(
                 where,
-                f"not provable: whether behaviour {b.name} of {sub.name} can end: {found.reason}",
+                f"not provable: whether behaviour {b.name} of {sub.key} can end: {found.reason}",
                 "warning",
                 _limit_hint(seconds),
             )
@@ -266,7 +266,7 @@ def _ending(
     if found is None:
         return []
     if len(behaviours) == 1:
-        facts.append(f"{sub.name}: {b.name} is its only behaviour and runs forever")
+        facts.append(f"{sub.key}: {b.name} is its only behaviour and runs forever")
         return []
     frozen = [
         a for a in atoms_of([b.initial, b.terminal], prover.constants) if a.key[1] in step.frozen
@@ -275,7 +275,7 @@ def _ending(
     return [
         Diagnostic(
             where,
-            f"behaviour {b.name} of {sub.name} can never end: selected when "
+            f"behaviour {b.name} of {sub.key} can never end: selected when "
             f"{situation.text() or 'any situation'}, its terminal condition cannot hold, "
             f"since {step.reason(b.terminal)}",
             "warning",
@@ -441,7 +441,7 @@ def plant_facts(system: ir.System) -> Iterator[str]:
 
 def time_facts(system: ir.System) -> Iterator[str]:
     subs = system.subsystems()
-    steps = ", ".join(f"{s.name} {s.period_ms} ms" for s in subs)
+    steps = ", ".join(f"{s.key} {s.period_ms} ms" for s in subs)
     devices = ", ".join(f"{d.name} {d.period_ms} ms" for d in system.devices.values())
     yield f"time: base step {system.base_step_ms} ms; {steps}" + (
         f"; devices {devices}" if devices else ""
@@ -454,16 +454,14 @@ def time_facts(system: ir.System) -> Iterator[str]:
             if s is control:
                 continue
             ratio = Fraction(control.period_ms, s.period_ms)
-            text = (
-                str(ratio.numerator)
-                if ratio.denominator == 1
-                else f"{ratio.numerator}/{ratio.denominator}"
-            )
-            yield f"{control.name} step / {s.name} step = {text}"
+            yield f"{control.key} step / {s.key} step = {_ratio_text(ratio)}"
+    for a, b in linked_controls(system):
+        ratio = Fraction(a.period_ms, b.period_ms)
+        yield f"{a.key} step / {b.key} step = {_ratio_text(ratio)} (agents linked by buffers)"
     for s in subs:
         for f in s.memory.values():
             if f.derived:
-                yield f"{s.name}.{f.name} = {f.init} = {f.derived}"
+                yield f"{s.key}.{f.name} = {f.init} = {f.derived}"
     for a in system.assumptions.values():
         for name in a.travel_per_step:
             period = _period(system, name)
@@ -475,6 +473,46 @@ def time_facts(system: ir.System) -> Iterator[str]:
                 f"{a.name} = {a.value:g} {a.unit or ''}: {_length(travel, unit)} per {name} step "
                 f"({period} ms)"
             )
+
+
+def _ratio_text(ratio: Fraction) -> str:
+    if ratio.denominator == 1:
+        return str(ratio.numerator)
+    return f"{ratio.numerator}/{ratio.denominator}"
+
+
+def inter_agent_buffers(system: ir.System) -> list[tuple[ir.Subsystem, ir.Buffer]]:
+    """The system's inter-agent buffers, each once: (the sending subsystem, its output
+    buffer), in the order of the agents and their subsystems."""
+    return [
+        (s, b)
+        for s in system.subsystems()
+        for b in s.outputs.values()
+        if b.peer_agent is not None and b.peer_agent != s.agent
+    ]
+
+
+def buffer_line(sub: ir.Subsystem, buf: ir.Buffer) -> str:
+    """One inter-agent buffer as validate prints it: `a1.c.out_x -> a2.c.in_x (n: int)`."""
+    fields = ", ".join(f"{n}: {f.vtype}" for n, f in buf.fields.items())
+    return f"{sub.key}.{buf.name} -> {buf.peer_key}.{buf.peer_buffer} ({fields})"
+
+
+def linked_controls(system: ir.System) -> list[tuple[ir.Subsystem, ir.Subsystem]]:
+    """Pairs of control subsystems of different agents that a buffer connects, each once."""
+    seen: dict[frozenset[str], tuple[ir.Subsystem, ir.Subsystem]] = {}
+    for s, b in inter_agent_buffers(system):
+        assert b.peer_key is not None
+        pair = frozenset((s.key, b.peer_key))
+        if pair not in seen:
+            first, second = sorted((s, system.subsystem(b.peer_key)), key=_order(system))
+            seen[pair] = (first, second)
+    return list(seen.values())
+
+
+def _order(system: ir.System) -> Any:
+    keys = [s.key for s in system.subsystems()]
+    return lambda s: keys.index(s.key)
 
 
 def _period(system: ir.System, name: str) -> int | None:
