@@ -63,8 +63,8 @@ class SystemModel:
         self.system = system
         self.vocab = vocab or Vocabulary()
         self.base = system.base_step_ms
-        self.subs = sorted(system.subsystems(), key=lambda s: s.name)
-        self.every = {s.name: s.period_ms // self.base for s in self.subs}
+        self.subs = sorted(system.subsystems(), key=lambda s: s.key)
+        self.every = {s.key: s.period_ms // self.base for s in self.subs}
         self.sensors = [
             (d.name, d.period_ms // self.base, self._readers(d.name))
             for d in system.devices.values()
@@ -79,24 +79,24 @@ class SystemModel:
             or any(t % e == 0 for _, e, _ in self.sensors)
         ]
         self.written = {
-            s.name: set().union(*(b.writes_memory() for b in s.behaviours.values()))
+            s.key: set().union(*(b.writes_memory() for b in s.behaviours.values()))
             for s in self.subs
         }
-        self.btype = {s.name: behaviours_type(s) for s in self.subs}
+        self.btype = {s.key: behaviours_type(s) for s in self.subs}
         self.contracts: dict[tuple[str, str, str], Node] = {}
         self.problems: list[Diagnostic] = []
         self.local_types = {
-            (s.name, b.name): self._local_types(b) for s in self.subs for b in s.behaviours.values()
+            (s.key, b.name): self._local_types(b) for s in self.subs for b in s.behaviours.values()
         }
         self._bind_contracts()
 
     # -- structure ---------------------------------------------------------------------
     def _readers(self, device: str) -> list[tuple[str, str]]:
         return [
-            (s.name, b.name)
+            (s.key, b.name)
             for s in self.system.subsystems()
             for b in s.inputs.values()
-            if b.peer == device
+            if b.peer_buffer is None and b.peer == device
         ]
 
     def _local_types(self, b: ir.Behaviour) -> dict[str, ValueType]:
@@ -122,7 +122,7 @@ class SystemModel:
         """Each block's `ensures`, bound to what its ports carry here."""
         for s in self.subs:
             for b in s.behaviours.values():
-                types = self.local_types[(s.name, b.name)]
+                types = self.local_types[(s.key, b.name)]
                 for tr in b.transitions:
                     for use in tr.blocks:
                         text = getattr(use.decl, "ensures", None) if use.decl else None
@@ -148,7 +148,7 @@ class SystemModel:
                                 )
                             )
                             continue
-                        self.contracts[(s.name, b.name, use.id)] = node
+                        self.contracts[(s.key, b.name, use.id)] = node
 
     # -- states --------------------------------------------------------------------------
     def state(self, k: int | str) -> State:
@@ -158,23 +158,23 @@ class SystemModel:
             for name, f in s.memory.items():
                 if not tracked(f.vtype):
                     continue
-                if name in self.written[s.name]:
-                    st[("mem", s.name, name)] = v.const(f"{k}:{s.name}.{name}", f.vtype)
+                if name in self.written[s.key]:
+                    st[("mem", s.key, name)] = v.const(f"{k}:{s.key}.{name}", f.vtype)
                 else:
-                    st[("mem", s.name, name)] = v.value(f.vtype, f.init)
-            st[("act", s.name)] = v.const(f"{k}:{s.name}.active", self.btype[s.name])
-            st[("steps", s.name)] = v.const(f"{k}:{s.name}.steps", ValueType("int"))
+                    st[("mem", s.key, name)] = v.value(f.vtype, f.init)
+            st[("act", s.key)] = v.const(f"{k}:{s.key}.active", self.btype[s.key])
+            st[("steps", s.key)] = v.const(f"{k}:{s.key}.steps", ValueType("int"))
             for bname, buf in s.inputs.items():
-                st[("has", s.name, bname)] = v.const(
-                    f"{k}:{s.name}.{bname}.written", ValueType("bool")
+                st[("has", s.key, bname)] = v.const(
+                    f"{k}:{s.key}.{bname}.written", ValueType("bool")
                 )
-                st[("fresh", s.name, bname)] = v.const(
-                    f"{k}:new({s.name}.{bname})", ValueType("bool")
+                st[("fresh", s.key, bname)] = v.const(
+                    f"{k}:new({s.key}.{bname})", ValueType("bool")
                 )
                 for fname, f in buf.fields.items():
                     if tracked(f.vtype):
-                        st[("inp", s.name, bname, fname)] = v.const(
-                            f"{k}:{s.name}.{bname}.{fname}", f.vtype
+                        st[("inp", s.key, bname, fname)] = v.const(
+                            f"{k}:{s.key}.{bname}.{fname}", f.vtype
                         )
         for d in self.system.devices.values():
             for ch, f in d.inputs.items():
@@ -187,12 +187,12 @@ class SystemModel:
         v, out = self.vocab, []
         for s in self.subs:
             for name, f in s.memory.items():
-                if tracked(f.vtype) and name in self.written[s.name]:
-                    out.append(st[("mem", s.name, name)] == v.value(f.vtype, f.init))
-            out.append(st[("act", s.name)] == v.value(self.btype[s.name], NONE))
-            out.append(st[("steps", s.name)] == 0)
+                if tracked(f.vtype) and name in self.written[s.key]:
+                    out.append(st[("mem", s.key, name)] == v.value(f.vtype, f.init))
+            out.append(st[("act", s.key)] == v.value(self.btype[s.key], NONE))
+            out.append(st[("steps", s.key)] == 0)
             for bname in s.inputs:
-                out += [z3.Not(st[("has", s.name, bname)]), z3.Not(st[("fresh", s.name, bname)])]
+                out += [z3.Not(st[("has", s.key, bname)]), z3.Not(st[("fresh", s.key, bname)])]
         for d in self.system.devices.values():
             for ch, f in d.inputs.items():
                 if tracked(f.vtype):
@@ -207,11 +207,11 @@ class SystemModel:
         q = z3.Int(f"q!{id(st)}", v.ctx)
         out += [q >= 0, tick == q * self.hyper + self.events[phase]]
         for s in self.subs:
-            none = v.value(self.btype[s.name], NONE)
-            out.append(st[("steps", s.name)] >= 0)
-            out.append(z3.Implies(st[("act", s.name)] != none, st[("steps", s.name)] >= 1))
+            none = v.value(self.btype[s.key], NONE)
+            out.append(st[("steps", s.key)] >= 0)
+            out.append(z3.Implies(st[("act", s.key)] != none, st[("steps", s.key)] >= 1))
             for bname in s.inputs:
-                out.append(z3.Implies(st[("fresh", s.name, bname)], st[("has", s.name, bname)]))
+                out.append(z3.Implies(st[("fresh", s.key, bname)], st[("has", s.key, bname)]))
         return out
 
     # -- one step ------------------------------------------------------------------------
@@ -227,8 +227,8 @@ class SystemModel:
         v = self.vocab
         tick = self.events[phase]
         cons: list[z3.BoolRef] = []
-        due = [s for s in self.subs if tick % self.every[s.name] == 0]
-        record = Step(pre[("tick",)], [s.name for s in due])
+        due = [s for s in self.subs if tick % self.every[s.key] == 0]
+        record = Step(pre[("tick",)], [s.key for s in due])
         mid = dict(pre)
         for device, every, readers in self.sensors:
             if tick % every:
@@ -258,7 +258,7 @@ class SystemModel:
                     if key in nxt:
                         nxt[key] = z3.If(written, term, nxt[key])
                 continue
-            peer, pbuf = buf.peer, buf.peer_buffer
+            peer, pbuf = buf.peer_key, buf.peer_buffer  # by key: between agents too
             for fname, term in values.items():
                 key = ("inp", peer, pbuf, fname)
                 if key in nxt:
@@ -275,22 +275,22 @@ class SystemModel:
         self, s: ir.Subsystem, mid: State, nxt: State, t: z3.ExprRef, k: int | str, record: Step
     ) -> tuple[list[z3.BoolRef], list]:
         v = self.vocab
-        bt = self.btype[s.name]
+        bt = self.btype[s.key]
         none = v.value(bt, NONE)
-        act = mid[("act", s.name)]
+        act = mid[("act", s.key)]
         selecting = act == none
-        steps_pre = mid[("steps", s.name)]
+        steps_pre = mid[("steps", s.key)]
         behaviours = list(s.behaviours.values())
         cons: list[z3.BoolRef] = []
-        memory = {n: mid[("mem", s.name, n)] for n, f in s.memory.items() if tracked(f.vtype)}
+        memory = {n: mid[("mem", s.key, n)] for n, f in s.memory.items() if tracked(f.vtype)}
         inits = [self.encode(b.initial, s, mid, memory, {}, steps_pre, t) for b in behaviours]
         cons.append(z3.Implies(selecting, z3.PbEq([(i, 1) for i in inits], 1)))
         chosen: z3.ExprRef = v.value(bt, behaviours[-1].name)
         for b, init in reversed(list(zip(behaviours[:-1], inits[:-1], strict=True))):
             chosen = z3.If(init, v.value(bt, b.name), chosen)
-        beh = v.const(f"{k}:{s.name}.behaviour", bt)
+        beh = v.const(f"{k}:{s.key}.behaviour", bt)
         cons += [beh == z3.If(selecting, chosen, act), beh != none]
-        record.behaviour[s.name] = beh
+        record.behaviour[s.key] = beh
         steps_new = z3.If(selecting, 0, steps_pre) + 1
         next_mem = dict(memory)
         ended: z3.BoolRef = z3.BoolVal(False, v.ctx)
@@ -307,7 +307,7 @@ class SystemModel:
                     else None
                 )
                 for use in tr.blocks:
-                    contract = self.contracts.get((s.name, b.name, use.id))
+                    contract = self.contracts.get((s.key, b.name, use.id))
                     if contract is not None:
                         cons.append(
                             z3.Implies(
@@ -337,12 +337,12 @@ class SystemModel:
             for buf in b.reads_buffers():
                 consumed.setdefault(buf, []).append(here)
         for name, term in next_mem.items():
-            if ("mem", s.name, name) in nxt and name in self.written[s.name]:
-                nxt[("mem", s.name, name)] = term
-        nxt[("act", s.name)] = z3.If(ended, none, beh)
-        nxt[("steps", s.name)] = steps_new
+            if ("mem", s.key, name) in nxt and name in self.written[s.key]:
+                nxt[("mem", s.key, name)] = term
+        nxt[("act", s.key)] = z3.If(ended, none, beh)
+        nxt[("steps", s.key)] = steps_new
         for buf, conds in consumed.items():
-            nxt[("fresh", s.name, buf)] = z3.And(z3.Not(z3.Or(*conds)), mid[("fresh", s.name, buf)])
+            nxt[("fresh", s.key, buf)] = z3.And(z3.Not(z3.Or(*conds)), mid[("fresh", s.key, buf)])
         deliveries = []
         for buf, writers in outputs.items():
             written = z3.Or(*[w for w, _ in writers])
@@ -357,9 +357,9 @@ class SystemModel:
 
     def _locals(self, s: ir.Subsystem, b: ir.Behaviour, k: int | str) -> dict[str, z3.ExprRef]:
         out = {}
-        for name, vt in self.local_types[(s.name, b.name)].items():
+        for name, vt in self.local_types[(s.key, b.name)].items():
             if tracked(vt):
-                out[name] = self.vocab.const(f"{k}:{s.name}.{b.name}.{name}", vt)
+                out[name] = self.vocab.const(f"{k}:{s.key}.{b.name}.{name}", vt)
         return out
 
     def _contract(
@@ -384,7 +384,7 @@ class SystemModel:
         if ref.kind == "memory":
             return memory.get(ref.name)
         if ref.kind == "input":
-            return mid.get(("inp", s.name, ref.name, ref.field))
+            return mid.get(("inp", s.key, ref.name, ref.field))
         if ref.kind == "local":
             return local.get(ref.name)
         if ref.name == "steps":
@@ -408,15 +408,15 @@ class SystemModel:
                 return self.vocab.fresh(var.ref.dotted, var.ref.vtype)
             return term
 
-        return encode(node, self.vocab, resolve, lambda buf: mid[("fresh", s.name, buf)])
+        return encode(node, self.vocab, resolve, lambda buf: mid[("fresh", s.key, buf)])
 
     def state_term(self, ref: Any, st: State) -> z3.ExprRef:
         """The term of state `st` that a property's name (a bound Ref) stands for."""
-        if ref.kind == "memory":
-            sub, _, name = ref.name.partition(".")
+        if ref.kind == "memory":  # SUB.FIELD, SUB a key (a2.c in a system of agents)
+            sub, _, name = ref.name.rpartition(".")
             return st[("mem", sub, name)]
         if ref.kind == "input":
-            sub, _, buf = ref.name.partition(".")
+            sub, _, buf = ref.name.rpartition(".")
             return st[("inp", sub, buf, ref.field)]
         if ref.kind == "device":
             return st[("dev", ref.name, ref.field)]
@@ -433,7 +433,7 @@ class SystemModel:
             return self.state_term(var.ref, st)
 
         def resolve_new(name: str) -> z3.BoolRef:
-            sub, _, buf = name.partition(".")
+            sub, _, buf = name.rpartition(".")
             return st[("fresh", sub, buf)]
 
         return encode(node, self.vocab, resolve, resolve_new)

@@ -12,10 +12,14 @@ the system, plus one more comparison, `SUBSYSTEM in BEHAVIOUR`:
     c1 in Pick                 c1's active behaviour is Pick (`in (Pick, Place)`, `not in`)
     c1.steps, t                c1's steps in its active behaviour; the time, in s
 
+In a system of several agents a subsystem is named by its agent, AGENT.SUBSYSTEM (its key,
+as runs name it): `a1.c.token`, `a2.c.x_t.token`, `new(a2.c.x_t)`, `a1.c in Hold`.
+
 It is parsed with Python's parser and accepted only from an allowlist, like every
 condition, and bound into the same nodes (`redcube.expr`), with these `Ref` kinds:
 memory (name `sub.field`), input (name `sub.buffer`, field), device (name, channel),
-active (name `sub`), steps (name `sub`) and builtin `t`; `new()` names `sub.buffer`.
+active (name `sub`), steps (name `sub`) and builtin `t`; `new()` names `sub.buffer`; `sub`
+is the subsystem's key (`a2.c`), so the last dot of a name ends it.
 """
 
 from __future__ import annotations
@@ -70,7 +74,7 @@ class _Binder:
         params: dict[str, object] | None = None,
     ) -> None:
         self.system = system
-        self.subs = {s.name: s for s in system.subsystems()} if system else {}
+        self.subs = {s.key: s for s in system.subsystems()} if system else {}
         self.ports = ports
         self.params = params or {}
 
@@ -85,17 +89,17 @@ class _Binder:
     def all_names(self) -> list[str]:
         out = []
         for s in self.subs.values():
-            out += [f"{s.name}.{f}" for f in s.memory] + list(s.memory) + [f"{s.name}.steps"]
+            out += [f"{s.key}.{f}" for f in s.memory] + list(s.memory) + [f"{s.key}.steps"]
             for b, buf in s.inputs.items():
-                out += [f"{s.name}.{b}.{f}" for f in buf.fields]
+                out += [f"{s.key}.{b}.{f}" for f in buf.fields]
         for d in self.system.devices.values():
             out += [f"{d.name}.{c}" for c in d.inputs]
         return out
 
     def memory(self, sub: ir.Subsystem, field: str, node: ast.AST) -> Var:
         f = sub.memory[field]
-        self.tracked(f.vtype, f"{sub.name}.{field}", node)
-        return Var(node.col_offset, Ref("memory", f"{sub.name}.{field}", None, f.vtype))
+        self.tracked(f.vtype, f"{sub.key}.{field}", node)
+        return Var(node.col_offset, Ref("memory", f"{sub.key}.{field}", None, f.vtype))
 
     def tracked(self, vtype: ValueType, what: str, node: ast.AST) -> None:
         if vtype.kind not in TRACKED:
@@ -114,22 +118,34 @@ class _Binder:
             return None
         return [node.id, *reversed(parts)]
 
+    def split_sub(self, parts: list[str]) -> tuple[str | None, list[str]]:
+        """The subsystem key a dotted name starts with (`c1`, or `a2.c` in a system of
+        several agents) and the parts after it; (None, parts) when it starts with none."""
+        if len(parts) > 2 and ".".join(parts[:2]) in self.subs:
+            return ".".join(parts[:2]), parts[2:]
+        if len(parts) > 1 and parts[0] in self.subs:
+            return parts[0], parts[1:]
+        return None, parts
+
     def name(self, node: ast.AST, expect: ValueType | None) -> Node:
         if self.ports is not None:
             return self.port(node, expect)
         parts = self.dotted(node)
-        if parts is None or len(parts) > 3:
+        head, rest = self.split_sub(parts) if parts is not None else (None, [])
+        if parts is None or len(rest) > (2 if head is not None else 3):
             raise self.error(
-                "names are FIELD, SUBSYSTEM.FIELD, SUBSYSTEM.BUFFER.FIELD or DEVICE.CHANNEL", node
+                "names are FIELD, SUBSYSTEM.FIELD, SUBSYSTEM.BUFFER.FIELD or DEVICE.CHANNEL"
+                + (" (SUBSYSTEM is AGENT.SUBSYSTEM)" if self.multi else ""),
+                node,
             )
         if any(p.startswith("_") for p in parts):
             raise self.error(f"name '{'.'.join(parts)}' is not allowed", node)
         text = ".".join(parts)
         if len(parts) == 1:
             return self.bare(parts[0], node, expect)
-        head = parts[0]
-        if head in self.subs:
+        if head is not None:
             sub = self.subs[head]
+            parts = [head, *rest]
             if len(parts) == 2:
                 if parts[1] in sub.memory:
                     return self.memory(sub, parts[1], node)
@@ -156,6 +172,22 @@ class _Binder:
             vtype = buf.fields[parts[2]].vtype
             self.tracked(vtype, text, node)
             return Var(node.col_offset, Ref("input", f"{head}.{parts[1]}", parts[2], vtype))
+        owners = [k for k, s in self.subs.items() if k != s.name and s.name == parts[0]]
+        if self.multi and owners:  # SUBSYSTEM.… without its agent
+            rest = ".".join(parts[1:])
+            raise self.error(
+                f"'{text}': subsystem '{parts[0]}' must be named with its agent in a system "
+                "of several agents",
+                node,
+                hint="write " + " or ".join(f"{k}.{rest}" for k in owners),
+            )
+        if text in self.subs:  # AGENT.SUBSYSTEM alone
+            raise self.error(
+                f"'{text}' is a subsystem: compare its behaviour with 'in', e.g. {text} in "
+                f"{next(iter(self.subs[text].behaviours))}",
+                node,
+            )
+        head = parts[0]
         device = self.system.devices.get(head)
         if device is not None and len(parts) == 2:
             if parts[1] not in device.inputs:
@@ -169,7 +201,21 @@ class _Binder:
             vtype = device.inputs[parts[1]].vtype
             self.tracked(vtype, text, node)
             return Var(node.col_offset, Ref("device", head, parts[1], vtype))
-        raise self.error(f"unknown name '{text}'", node, self.close(text, self.all_names()))
+        raise self.error(
+            f"unknown name '{text}'", node, self.close(text, self.all_names()) or self.agent_hint()
+        )
+
+    @property
+    def multi(self) -> bool:
+        return self.system is not None and len(self.system.agents) > 1
+
+    def agent_hint(self) -> str | None:
+        """In a system of several agents, how its subsystems are named."""
+        if not self.multi:
+            return None
+        return "a subsystem of a system of several agents is AGENT.SUBSYSTEM: " + ", ".join(
+            self.subs
+        )
 
     def port(self, node: ast.AST, expect: ValueType | None) -> Node:
         """A name in a block's contract: a port, a parameter (its value) or an enum value."""
@@ -221,9 +267,9 @@ class _Binder:
             return self.memory(owners[0], name, node)
         if len(owners) > 1:
             raise self.error(
-                f"'{name}' is a memory field of {', '.join(s.name for s in owners)}: say which",
+                f"'{name}' is a memory field of {', '.join(s.key for s in owners)}: say which",
                 node,
-                hint=f"e.g. {owners[0].name}.{name}",
+                hint=f"e.g. {owners[0].key}.{name}",
             )
         if expect is not None and expect.kind == "enum":
             if name in expect.values:
@@ -240,7 +286,9 @@ class _Binder:
                 f"{next(iter(self.subs[name].behaviours))}",
                 node,
             )
-        raise self.error(f"unknown name '{name}'", node, self.close(name, self.all_names()))
+        raise self.error(
+            f"unknown name '{name}'", node, self.close(name, self.all_names()) or self.agent_hint()
+        )
 
     # -- the tree ------------------------------------------------------------------------
     def convert(self, node: ast.AST, expect: ValueType | None = None) -> Node:
@@ -298,6 +346,8 @@ class _Binder:
         if not ok or node.keywords or len(node.args) != 1:
             raise self.error("the only function in a property is new(SUBSYSTEM.BUFFER)", node)
         parts = self.dotted(node.args[0])
+        if parts is not None and len(parts) == 3 and ".".join(parts[:2]) in self.subs:
+            parts = [".".join(parts[:2]), parts[2]]
         if parts is None or len(parts) > 2:
             raise self.error("new() takes an input buffer: new(SUBSYSTEM.BUFFER)", node)
         if len(parts) == 1:
@@ -309,7 +359,7 @@ class _Binder:
                     else f"no subsystem has an input buffer '{parts[0]}'",
                     node,
                 )
-            parts = [owners[0].name, parts[0]]
+            parts = [owners[0].key, parts[0]]
         sub = self.subs.get(parts[0])
         if sub is None or parts[1] not in sub.inputs:
             raise self.error(f"'{'.'.join(parts)}' is not an input buffer", node)
@@ -347,20 +397,32 @@ class _Binder:
         return None
 
     def membership(self, left: ast.AST, right: ast.AST, negated: bool, node: ast.AST) -> Node:
-        if not isinstance(left, ast.Name) or left.id not in self.subs:
+        parts = self.dotted(left) if isinstance(left, (ast.Name, ast.Attribute)) else None
+        key = ".".join(parts) if parts else None
+        owners = [k for k, s in self.subs.items() if k != s.name and s.name == key]
+        if owners:
             raise self.error(
-                "'in' tells a subsystem's active behaviour: SUBSYSTEM in BEHAVIOUR", node
+                f"subsystem '{key}' must be named with its agent in a system of several agents",
+                node,
+                hint="write " + " or ".join(f"{k} in …" for k in owners),
             )
-        sub = self.subs[left.id]
+        if key not in self.subs:
+            raise self.error(
+                "'in' tells a subsystem's active behaviour: SUBSYSTEM in BEHAVIOUR"
+                + (" (SUBSYSTEM is AGENT.SUBSYSTEM)" if self.multi else ""),
+                node,
+                self.close(key, list(self.subs)) if key else None,
+            )
+        sub = self.subs[key]
         items = right.elts if isinstance(right, (ast.Tuple, ast.List, ast.Set)) else [right]
         vtype = behaviours_type(sub)
-        active = Var(left.col_offset, Ref("active", sub.name, None, vtype))
+        active = Var(left.col_offset, Ref("active", sub.key, None, vtype))
         options = []
         for item in items:
             if not isinstance(item, ast.Name) or item.id not in sub.behaviours:
                 shown = ast.unparse(item) if isinstance(item, ast.AST) else str(item)
                 raise self.error(
-                    f"{sub.name} has no behaviour '{shown}'",
+                    f"{sub.key} has no behaviour '{shown}'",
                     item,
                     self.close(shown, list(sub.behaviours))
                     or f"its behaviours: {', '.join(sub.behaviours)}",

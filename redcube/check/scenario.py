@@ -121,13 +121,13 @@ def replay(system: ir.System, path: Path, prop: Property) -> int | None:
 
     def read(ref: Any) -> Any:
         if isinstance(ref, New):
-            sub, _, buf = ref.buffer.partition(".")
+            sub, _, buf = ref.buffer.rpartition(".")
             return interp.runners[sub].fresh[buf]
         if ref.kind == "memory":
-            sub, _, name = ref.name.partition(".")
+            sub, _, name = ref.name.rpartition(".")
             return interp.runners[sub].memory[name]
         if ref.kind == "input":
-            sub, _, buf = ref.name.partition(".")
+            sub, _, buf = ref.name.rpartition(".")
             return interp.runners[sub].inputs[buf].get(ref.field, default(ref.vtype))
         if ref.kind == "device":
             d = system.devices[ref.name].inputs[ref.field]

@@ -84,7 +84,7 @@ def check(
         )
         raise typer.Exit(EXIT_INVALID)
     code = EXIT_OK
-    subs = [s.name for s in model.subs]
+    subs = [s.key for s in model.subs]
     for prop in props:
         verdict = check_property(model, prop, steps, timeout)
         out.print(f"{prop.name}: {prop.statement}: {verdict.text}", markup=False)
