@@ -30,6 +30,7 @@ from redcube.export.document import (
     strong,
     text,
 )
+from redcube.export.instances import instance_blocks
 from redcube.export.tables import (
     buffer_table,
     device_table,
@@ -65,6 +66,7 @@ def describe(system: ir.System, diagnostics: list[Diagnostic], *, source: str,
     blocks += _problems(diagnostics, source)
     blocks += _assumptions(system)
     blocks += _structure(system, figures)
+    blocks += instance_blocks(system)
     for i, sub in enumerate(system.subsystems(), start=1):
         blocks += _subsystem(sub, f"2.{i}", figures, system.facts)
     blocks += _time_steps(system, f"2.{len(system.subsystems()) + 1}")

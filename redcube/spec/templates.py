@@ -53,6 +53,7 @@ Path_ = tuple[str | int, ...]
 _WHOLE = re.compile(r"^\$\{([^{}]*)\}$")
 _PLACE = re.compile(r"\$\$\{|\$\{([^{}]*)\}")
 _IDENT = re.compile(IDENT)
+_PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")
 _TEMPLATE_KEYS = ("meaning", "params", "agent", "subsystem", "devices", "file", "template")
 _PARAM_KEYS = ("type", "default", "meaning")
 _INSTANCE_KEYS = ("instance_of", "with", "meaning")
@@ -812,7 +813,7 @@ def _kind_words(value: Any) -> str:
 def _flow(value: Any) -> str:
     """A value as one line of YAML flow text (for the description)."""
     text = json.dumps(value, separators=(", ", ": "))
-    if isinstance(value, str) and _IDENT.match(value):
+    if isinstance(value, str) and _PLAIN.match(value):
         return value
     return text if len(text) <= 120 else text[:117] + "..."
 
