@@ -75,7 +75,7 @@ class Camera:
     def composite(
         self,
         belt: Any,
-        container: ContainerConfig,
+        container: ContainerConfig | list[ContainerConfig],
         background: list[int],
         hidden: Callable[[], list[Any]],
         gui: bool = False,

@@ -1,13 +1,15 @@
 """ConveyorCell: the plant the agent runs against, one millisecond at a time.
 
 The agent's only channels are the device interfaces: `apply_effector` / `read_effector`
-(the real effector E1) and `read_camera` (the real receptor R1). Everything else here
-(cube records, summary, ground-truth poses, belt speed) is for scoring, tests and videos.
+(a real effector: the arm E1, or any arm the configuration names) and `read_camera` (a
+real receptor: the camera R1, or any camera named). Everything else here (cube records,
+summary, ground-truth poses, belt speed) is for scoring, tests and videos.
 
 Randomness: one generator seeded from the scenario seed (or the override) spawns four
-independent streams, for the belt speed, the cubes, the camera faults and the faults of the
-world (redcube/plant/faults.py); so the cube sequence and the belt speed depend on the seed
-alone, never on how often the camera is read or on which faults are injected, and no global
+independent streams, for the belt speed, the cubes, the camera faults (a second camera's
+faults come from a stream spawned from the first's, and so on) and the faults of the world
+(redcube/plant/faults.py); so the cube sequence and the belt speed depend on the seed
+alone, never on how often a camera is read or on which faults are injected, and no global
 random state is touched.
 """
 
@@ -17,6 +19,7 @@ import time
 from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -25,7 +28,7 @@ import pybullet as p
 from redcube.plant.arm import Arm
 from redcube.plant.belt import Belt, BeltSpeed
 from redcube.plant.camera import Camera, side_projection, side_view
-from redcube.plant.config import CellConfig
+from redcube.plant.config import CellConfig, placement_problems
 from redcube.plant.cubes import CubeDraw, CubeRecord, create_cube_body, draw_cube
 from redcube.plant.faults import FaultInjector
 from redcube.plant.scenario import Scenario, cubes_reach_m, fault_problems
@@ -60,32 +63,56 @@ class ConveyorCell:
         self.scenario = scenario or Scenario()
         self.seed = self.scenario.seed if seed is None else int(seed)
         _check_fits(self.config, self.scenario)
+        placement = placement_problems(self.config)
+        if placement:
+            raise ValueError(placement[0][1])
         belt_rng, cube_rng, camera_rng, fault_rng = np.random.default_rng(self.seed).spawn(4)
+        layout = self.config.arm_layout()
+        cameras = self.config.camera_layout()
+        camera_rngs = [camera_rng, *camera_rng.spawn(len(cameras) - 1)]
         self.client = connect(gui)
         configure(self.client, self.config.physics)
         self.floor = add_floor(self.client)
-        self.container_body = add_container(self.client, self.config.container)
+        self.container_bodies = {
+            name: add_container(self.client, box) for name, (_, box) in layout.items()
+        }
+        """Each arm's container, by the arm's name."""
         self.belt = Belt(self.client, self.config.belt, follow_slats=gui)
-        self.arm = Arm(self.client, self.config.arm, DT_S)
-        self.camera = Camera(self.client, self.config.camera, self.scenario.camera, camera_rng)
-        self.camera.before_full = self.belt.sync_slats
-        self._background = [self.floor, self.container_body, *self.belt.bodies, *self.belt.slats]
+        self.arms = {name: Arm(self.client, arm, DT_S) for name, (arm, _) in layout.items()}
+        """Every arm by device name (E1 alone unless the configuration names `arms`)."""
+        self.cameras = {
+            name: Camera(self.client, cfg, self.scenario.camera, rng)
+            for (name, cfg), rng in zip(cameras.items(), camera_rngs, strict=True)
+        }
+        """Every camera by device name (R1 alone unless the configuration names `cameras`)."""
+        self.arm = next(iter(self.arms.values()))
+        """The first arm (the only one of the default cell)."""
+        self.camera = next(iter(self.cameras.values()))
+        """The first camera (the only one of the default cell)."""
+        self.container_body = next(iter(self.container_bodies.values()))
+        boxes = [box for _, box in layout.values()]
+        self._background = [
+            self.floor,
+            *self.container_bodies.values(),
+            *self.belt.bodies,
+            *self.belt.slats,
+        ]
         """What the composited pictures hold: drawn once, hidden while windows are drawn."""
         self._side_views: dict[tuple[int, int], Any] = {}
-        if self.config.camera.render == "composited":
-            self.camera.composite(
-                self.belt, self.config.container, self._background, self._hidden, gui=gui
-            )
+        for camera in self.cameras.values():
+            camera.before_full = self.belt.sync_slats
+            if camera.cfg.render == "composited":
+                camera.composite(self.belt, boxes, self._background, self._hidden, gui=gui)
         self.speed = BeltSpeed(self.scenario.belt.speed_mps, belt_rng)
         self.belt.set_speed(self.speed.value)
-        container = Container(self.config.container)
-        self.scorer = Scorer(self.client, self.arm, self.belt, container, DT_S)
+        containers = {name: Container(box) for name, (_, box) in layout.items()}
+        self.scorer = Scorer(self.client, self.arms, self.belt, containers, DT_S)
         self.faults = FaultInjector(
             self.scenario.faults,
             self.scenario.duration_s,
             fault_rng,
             self.client,
-            [self.arm],
+            list(self.arms.values()),
             self.belt,
             self.scorer,
             self.config.physics.gravity,
@@ -101,8 +128,10 @@ class ConveyorCell:
         self.profile: StepProfile | None = None
         """Set a StepProfile to account for the time of each phase of a step and of the
         device reads (benchmarks/plant.py); None costs nothing."""
+        arms = tuple(self.arms.values())
+        actuate = self.arm.actuate if len(arms) == 1 else partial(_actuate_all, arms)
         self._phases = (
-            ("arm_command", self.arm.actuate),
+            ("arm_command", actuate),
             ("spawning", self._spawn_due),
             ("physics", self._simulate),
             ("faults", self._inject_faults),
@@ -152,7 +181,8 @@ class ConveyorCell:
 
     def _hidden(self) -> list[tuple[int, int, int, tuple[float, ...]]]:
         """The background's visible shapes, to hide while only the foreground is drawn."""
-        return [(self.container_body, -1, -1, CONTAINER_RGBA), *self.belt.drawn_visuals()]
+        boxes = [(body, -1, -1, CONTAINER_RGBA) for body in self.container_bodies.values()]
+        return [*boxes, *self.belt.drawn_visuals()]
 
     def _spawn_due(self) -> None:
         if self.tick < self._spawn_end and self.belt.travel >= self._next_at_travel:
@@ -211,33 +241,42 @@ class ConveyorCell:
 
     # -- device interfaces --------------------------------------------------------------------
 
-    def apply_effector(self, m_dp: np.ndarray, w_e: float) -> None:
-        """Real effector input: motor increments (motor rad) and gripper opening (m);
-        takes effect from the next step."""
-        self.arm.command(m_dp, w_e)
+    def apply_effector(self, m_dp: np.ndarray, w_e: float, arm: str | None = None) -> None:
+        """Real effector input of an arm (default: the first): motor increments (motor
+        rad) and gripper opening (m); takes effect from the next step."""
+        self._arm(arm).command(m_dp, w_e)
 
-    def read_effector(self) -> dict[str, Any]:
-        """Real effector output: {"m_c": motor positions (6,), "w_c": opening (m)}."""
+    def read_effector(self, arm: str | None = None) -> dict[str, Any]:
+        """Real effector output of an arm (default: the first): {"m_c": motor positions
+        (6,), "w_c": opening (m)}."""
+        device = self._arm(arm)
         if self.profile is None:
-            return self.arm.read()
-        return self.profile.time("arm_read", self.arm.read)
+            return device.read()
+        return self.profile.time("arm_read", device.read)
 
-    def read_camera(self) -> np.ndarray | None:
-        """Real receptor output: the RGB frame rendered now, or None if it is lost (a
-        blackout's black frame, or a freeze's last frame again, when the scenario says)."""
-        device = self.camera
+    def read_camera(self, camera: str | None = None) -> np.ndarray | None:
+        """Real receptor output of a camera (default: the first): the RGB frame rendered
+        now, or None if it is lost (a blackout's black frame, or a freeze's last frame
+        again, when the scenario says)."""
+        device = self._camera(camera)
         shape = (device.cfg.height, device.cfg.width, 3)
         if self.profile is None:
             return self.faults.frame(device.read, shape, device)
         return self.profile.time("camera", lambda: self.faults.frame(device.read, shape, device))
 
-    def camera_intrinsics(self) -> np.ndarray:
-        """The camera's 3x3 pinhole matrix K."""
-        return self.camera.intrinsics()
+    def camera_intrinsics(self, camera: str | None = None) -> np.ndarray:
+        """A camera's 3x3 pinhole matrix K."""
+        return self._camera(camera).intrinsics()
 
-    def camera_pose(self) -> tuple[np.ndarray, np.ndarray]:
-        """Camera position and rotation in frame 0 (x right, y down, z forward)."""
-        return self.camera.pose()
+    def camera_pose(self, camera: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """A camera's position and rotation in frame 0 (x right, y down, z forward)."""
+        return self._camera(camera).pose()
+
+    def _arm(self, name: str | None) -> Arm:
+        return self.arm if name is None else self.arms[name]
+
+    def _camera(self, name: str | None) -> Camera:
+        return self.camera if name is None else self.cameras[name]
 
     # -- ground truth, reports, videos ----------------------------------------------------
 
@@ -254,9 +293,9 @@ class ConveyorCell:
         pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
         return np.array(pos), np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
 
-    def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
-        """Ground-truth TCP position and rotation in frame 0."""
-        return self.arm.tcp_pose()
+    def tcp_pose(self, arm: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Ground-truth TCP position and rotation of an arm (default: the first) in frame 0."""
+        return self._arm(arm).tcp_pose()
 
     def render_side_view(self, width: int, height: int) -> np.ndarray:
         """An (H, W, 3) uint8 view of the whole cell for videos (not an agent channel):
@@ -271,7 +310,7 @@ class ConveyorCell:
                     self.client,
                     side_projection(width, height),
                     self.belt,
-                    self.config.container,
+                    [box for _, box in self.config.arm_layout().values()],
                     self._background,
                     self._hidden,
                     arm=self.arm.body,
@@ -286,10 +325,19 @@ class ConveyorCell:
             show_floor(self.client, self.floor, False)
 
     def summary(self) -> dict[str, Any]:
-        """Counts by target flag and outcome, how the camera rendered its frames, and every
-        cube's record."""
+        """Counts by target flag and outcome, by arm (what each binned in its container),
+        cubes taken by two arms, collisions between arms, how the cameras rendered their
+        frames, and every cube's record."""
         targets = [c for c in self.cubes if c.target]
         others = [c for c in self.cubes if not c.target]
+        arms = {
+            name: {
+                "targets_binned": sum(c.target and c.binned_by == name for c in self.cubes),
+                "non_targets_binned": sum(not c.target and c.binned_by == name for c in self.cubes),
+                "grasps": sum(name in c.grasped_by for c in self.cubes),
+            }
+            for name in self.arms
+        }
         return {
             "seed": self.seed,
             "time_s": self.time_s,
@@ -300,8 +348,12 @@ class ConveyorCell:
             "targets_dropped": sum(c.outcome == "dropped" for c in targets),
             "non_targets_spawned": len(others),
             "non_targets_binned": sum(c.outcome == "binned" for c in others),
+            "arms": arms,
+            "taken_by_two_arms": sum(c.shared for c in self.cubes),
+            "arm_collisions": self.scorer.collisions.summary(),
             "camera": self.camera.stats(),
             "faults": self.faults.summary(),
+            "cameras": {name: camera.stats() for name, camera in self.cameras.items()},
             "cubes": [c.as_dict() for c in self.cubes],
         }
 
@@ -333,6 +385,11 @@ class StepProfile:
             return call()
         finally:
             self.seconds[name] += self.clock() - start
+
+
+def _actuate_all(arms: tuple[Arm, ...]) -> None:
+    for arm in arms:
+        arm.actuate()
 
 
 def _check_fits(config: CellConfig, scenario: Scenario) -> None:

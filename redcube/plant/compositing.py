@@ -78,6 +78,12 @@ ARM_STILL_M = 1e-4
 quaternion): a fortieth of one of its pixels."""
 Visual = tuple[int, int, int, tuple[float, ...]]
 """A visual shape as (body, link, shape index or -1 for all of the link's, colour)."""
+Containers = ContainerConfig | Sequence[ContainerConfig]
+"""The cell's container, or its containers (one per arm), in the order they were made."""
+
+
+def _boxes(container: Containers) -> list[ContainerConfig]:
+    return [container] if isinstance(container, ContainerConfig) else list(container)
 
 
 def compositing_problem(belt: BeltConfig, projection: Projection) -> str | None:
@@ -149,7 +155,7 @@ class BeltPicture:
     layout: `compose(offsets)` gives the frame's pixels, or None when a slat edge is too
     close to a belt pixel's sampling point to tell which slat the renderer would draw."""
 
-    def __init__(self, projection: Projection, belt: BeltConfig, container: ContainerConfig):
+    def __init__(self, projection: Projection, belt: BeltConfig, container: Containers):
         self.m = projection
         self.count = max(2, round(belt.length / belt.slat_pitch))
         self.pitch = belt.length / self.count
@@ -264,7 +270,7 @@ class BeltFrame:
 def _pictures(
     m: Projection,
     belt: BeltConfig,
-    container: ContainerConfig,
+    container: Containers,
     count: int,
     floor: bool = False,
     exact: bool = True,
@@ -278,7 +284,8 @@ def _pictures(
     try:
         if floor:
             show_floor(client, add_floor(client), True)
-        add_container(client, container)
+        for box in _boxes(container):
+            add_container(client, box)
         none_rgb, none_depth = render_rgbd(client, m.width, m.height, m.view, m.proj)
         pitch = belt.length / count
         geometry = _BeltGeometry(belt, pitch)
@@ -522,7 +529,7 @@ class Compositor:
         client: int,
         projection: Projection,
         belt: Belt,
-        container: ContainerConfig,
+        container: Containers,
         background: list[int],
         hidden: Callable[[], list[Visual]],
     ) -> None:
@@ -568,7 +575,7 @@ class SideView:
         client: int,
         projection: Projection,
         belt: Belt,
-        container: ContainerConfig,
+        container: Containers,
         background: list[int],
         hidden: Callable[[], list[Visual]],
         arm: int | None = None,

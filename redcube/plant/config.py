@@ -5,13 +5,20 @@ world +x at y = 0.40, its top 0.10 m above the floor; the camera looks straight 
 the upstream half of the belt from 0.45 m above it; the container stands on the floor
 beside the belt's downstream end. Every field has a default (the geometry documented in
 docs/plant.md); a config is validated strictly (unknown keys are refused).
+
+A cell has one arm `E1` (`arm`, with its `container`) and one camera `R1` (`camera`)
+unless `arms` and `cameras` name several: each entry is a device of that name, an arm with
+its own base pose and its own container, a camera with its own pose. `placement_problems`
+says which arms stand too close to each other.
 """
 
 from __future__ import annotations
 
 import math
+import re
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -156,6 +163,21 @@ class CameraConfig(_Strict):
         return self
 
 
+class ArmEntry(ArmConfig):
+    """One arm of several (`arms`): the arm's settings and its own container."""
+
+    container: ContainerConfig = ContainerConfig()
+
+
+DEVICE_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+"""What an arm or a camera may be called: a device name of the spec."""
+SHOULDER_REACH_M = 0.20
+"""How far from its base's axis the arm's shoulder reaches as it turns (the shoulder
+link's cylinder, 0.06 m in radius, ends 0.136 m from the axis): nothing else stands there."""
+MIN_ARM_SPACING_M = 2 * SHOULDER_REACH_M
+"""Two arms' bases closer than this (horizontally) overlap where their shoulders turn."""
+
+
 class PhysicsConfig(_Strict):
     """Solver settings; the step is fixed at 1 ms (see physics.py for the measurements)."""
 
@@ -171,6 +193,30 @@ class CellConfig(_Strict):
     container: ContainerConfig = ContainerConfig()
     camera: CameraConfig = CameraConfig()
     physics: PhysicsConfig = PhysicsConfig()
+    arms: dict[str, ArmEntry] | None = None
+    """Several arms, by device name, each with its own container (instead of `arm` and
+    `container`, which are then the defaults of nothing and may not be given)."""
+    cameras: dict[str, CameraConfig] | None = None
+    """Several cameras, by device name (instead of `camera`)."""
+
+    @model_validator(mode="after")
+    def _check_devices(self) -> CellConfig:
+        problems = layout_problems({k: getattr(self, k) for k in self.model_fields_set})
+        if problems:
+            raise ValueError(problems[0][1])
+        return self
+
+    def arm_layout(self) -> dict[str, tuple[ArmConfig, ContainerConfig]]:
+        """Every arm by device name, with its container: `E1` alone unless `arms` is given."""
+        if self.arms is None:
+            return {"E1": (self.arm, self.container)}
+        return {name: (entry, entry.container) for name, entry in self.arms.items()}
+
+    def camera_layout(self) -> dict[str, CameraConfig]:
+        """Every camera by device name: `R1` alone unless `cameras` is given."""
+        if self.cameras is None:
+            return {"R1": self.camera}
+        return dict(self.cameras)
 
     @property
     def urdf_path(self) -> str:
@@ -186,3 +232,73 @@ class CellConfig(_Strict):
     def joint_names(self) -> tuple[str, ...]:
         """The six arm joints in motor order (m_c[i] belongs to joint_names[i])."""
         return self.arm.joint_names
+
+
+def placement_problems(cfg: CellConfig) -> list[tuple[tuple[str, ...], str]]:
+    """(where in the cell's parameters, what is wrong) for every arm whose base stands
+    closer than MIN_ARM_SPACING_M to an earlier arm's (horizontal distance)."""
+    out: list[tuple[tuple[str, ...], str]] = []
+    arms = list(cfg.arm_layout().items())
+    for i, (name, (arm, _)) in enumerate(arms):
+        for other, (earlier, _) in arms[:i]:
+            gap = math.dist(arm.base.xyz[:2], earlier.base.xyz[:2])
+            if gap < MIN_ARM_SPACING_M:
+                out.append(
+                    (
+                        ("arms", name, "base"),
+                        f"arm {name}'s base stands {gap:.3f} m from arm {other}'s: arms must "
+                        f"stand at least {MIN_ARM_SPACING_M:.2f} m apart (where their "
+                        "shoulders turn)",
+                    )
+                )
+                break
+    return out
+
+
+def device_names(data: Any) -> tuple[list[str], list[str]]:
+    """The arms' and the cameras' device names that cell parameters (as given, unchecked)
+    name: `arms` and `cameras` where they are mappings, else E1 and R1."""
+    data = data if isinstance(data, Mapping) else {}
+    arms, cameras = data.get("arms"), data.get("cameras")
+    return (
+        [str(k) for k in arms] if isinstance(arms, Mapping) and arms else ["E1"],
+        [str(k) for k in cameras] if isinstance(cameras, Mapping) and cameras else ["R1"],
+    )
+
+
+def layout_problems(data: Mapping[str, Any]) -> list[tuple[tuple[str, ...], str, bool]]:
+    """(where, what is wrong, whether a key is to blame) for cell parameters that name
+    their arms and cameras wrongly: `arms` with `arm` or `container`, `cameras` with
+    `camera`, none named, a name that is not a device name, one name for two devices."""
+    out: list[tuple[tuple[str, ...], str, bool]] = []
+    kinds = (("arms", ("arm", "container"), "arm"), ("cameras", ("camera",), "camera"))
+    for many, one, what in kinds:
+        entries = data.get(many)
+        if entries is None:
+            continue
+        if isinstance(entries, Mapping) and not entries:
+            out.append(((many,), f"{many}: name at least one {what}", False))
+        for key in one:
+            if key in data:
+                out.append(
+                    (
+                        (key,),
+                        f"give either '{many}' or '{key}': with '{many}' each {what} has its "
+                        f"own settings{' and container' if what == 'arm' else ''}",
+                        True,
+                    )
+                )
+        if isinstance(entries, Mapping):
+            for name in entries:
+                if not isinstance(name, str) or not DEVICE_NAME.match(name):
+                    out.append(
+                        (
+                            (many, str(name)),
+                            f"'{name}' is not a device name (a letter, then letters, digits, _)",
+                            True,
+                        )
+                    )
+    arms, cameras = device_names(data)
+    for name in sorted(set(arms) & set(cameras)):
+        out.append((("cameras", name), f"'{name}' names both an arm and a camera", True))
+    return out

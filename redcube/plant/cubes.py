@@ -54,6 +54,7 @@ class CubeRecord:
     Times are seconds of simulated time. `grasp_s` is the first moment both fingers held
     it off the belt; `grasp_error_mm` is the TCP-to-cube-centre distance when both fingers
     first touched it in that grasp; `release_s` is when the last grasp's contacts were lost.
+    In a cell of several arms, `grasped_by`, `binned_by` and `shared` say which arms.
     """
 
     id: int
@@ -72,6 +73,12 @@ class CubeRecord:
     release_s: float | None = None
     grasp_error_mm: float | None = None
     rgb: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
+    grasped_by: list[str] = field(default_factory=list)
+    """The arms that lifted it, in order, each once."""
+    binned_by: str | None = None
+    """The arm whose container it lies in, if binned."""
+    shared: bool = False
+    """Taken by two arms: lifted by both, or touched by one while the other held it."""
 
     def as_dict(self) -> dict[str, object]:
         """Plain data for reports and JSON."""
@@ -94,9 +101,7 @@ def create_cube_body(
         p.GEOM_BOX, halfExtents=half, rgbaColor=[*draw.rgb, 1.0], physicsClientId=client
     )
     quat = p.getQuaternionFromEuler((0.0, 0.0, belt_yaw + math.radians(draw.yaw_deg)))
-    body = p.createMultiBody(
-        mass, col, vis, position.tolist(), quat, physicsClientId=client
-    )
+    body = p.createMultiBody(mass, col, vis, position.tolist(), quat, physicsClientId=client)
     p.changeDynamics(
         body,
         -1,

@@ -7,6 +7,10 @@ scenario file and the cell's parameters (`plant.params`, as `redcube.plant.CellC
 keys); the devices' own parameters (E1's gear ratios, R1's image size, field of view and
 pose) override the cell's, so one spec file describes the whole system.
 
+`plant.params.arms` and `plant.params.cameras` name several arms (each with its base pose
+and its own container) and several cameras instead: every one is a device of that name,
+declared like E1 and R1 and read the same way.
+
 PyBullet is imported only when a cell is started: validating a spec costs no physics.
 """
 
@@ -57,24 +61,25 @@ class ConveyorCellPlant(Plant):
     def declare_devices(
         cls, params: Mapping[str, Any], spec_devices: Mapping[str, SpecDevice]
     ) -> Mapping[str, DeviceDecl]:
-        camera = spec_devices.get("R1")
-        width, height = DEFAULT_IMAGE
-        if camera is not None:
-            width = _int_or(camera.params.get("width"), width)
-            height = _int_or(camera.params.get("height"), height)
-        return {
-            "E1": effector(
+        from redcube.plant.config import device_names
+
+        arms, cameras = device_names(params)
+        out: dict[str, DeviceDecl] = {}
+        for name in arms:
+            out[name] = effector(
                 {"m_dp": channel("vector", "rad", size=6), "w_e": channel("float", "m")},
                 {"m_c": channel("vector", "rad", size=6), "w_c": channel("float", "m")},
                 params=ARM_PARAMS,
                 meaning="the 6-DOF arm with its two-finger gripper",
-            ),
-            "R1": receptor(
+            )
+        for name in cameras:
+            width, height = _image_size(params, name, spec_devices.get(name))
+            out[name] = receptor(
                 {"image": channel("image", shape=(height, width, 3))},
                 params=CAMERA_PARAMS,
                 meaning="the RGB camera above the belt",
-            ),
-        }
+            )
+        return out
 
     @classmethod
     def check(cls, request: PlantRequest) -> Iterable[Problem | Diagnostic]:
@@ -110,8 +115,11 @@ class ConveyorCellPlant(Plant):
             raise ValueError("; ".join(p.message for p in problems))
         scenario = load_scenario(request.scenario) if request.scenario is not None else None
         self.cell = ConveyorCell(config, scenario, seed=request.seed, gui=request.gui)
-        self.arm = "E1" if "E1" in request.devices else None
-        self.camera = "R1" if "R1" in request.devices else None
+        self.arms = [name for name in self.cell.arms if name in request.devices]
+        self.cameras = [name for name in self.cell.cameras if name in request.devices]
+        self.arm = self.arms[0] if self.arms else None
+        self.camera = self.cameras[0] if self.cameras else None
+        """The camera the video shows: the first the spec uses."""
         self.video = None
         if request.video is not None:
             from redcube.plant.video import VideoWriter
@@ -127,18 +135,20 @@ class ConveyorCellPlant(Plant):
         return self.cell.seed
 
     def sense(self, device: str) -> Mapping[str, Any] | None:
-        if device == self.arm:
-            return self.cell.read_effector()
-        if device == self.camera:
-            image = self.cell.read_camera()
-            if self.video is not None:
+        if device in self.cell.arms:
+            return self.cell.read_effector(device)
+        if device in self.cell.cameras:
+            image = self.cell.read_camera(device)
+            if self.video is not None and device == self.camera:
                 self._frame = (image,)
             return None if image is None else {"image": image}
         return None
 
     def actuate(self, device: str, values: Mapping[str, Any]) -> None:
-        if device == self.arm:
-            self.cell.apply_effector(np.asarray(values["m_dp"], dtype=float), float(values["w_e"]))
+        if device in self.cell.arms:
+            self.cell.apply_effector(
+                np.asarray(values["m_dp"], dtype=float), float(values["w_e"]), device
+            )
 
     def observe(self, view: RunView) -> None:
         """The video shows each subsystem's behaviour and what the camera's receptor
@@ -170,8 +180,12 @@ class ConveyorCellPlant(Plant):
         """Ground truth for viewers: the TCP, every cube still simulated (a binned one
         stays where it lies), and, static, the camera, the belt's top and the container."""
         cell = self.cell
-        position, rotation = cell.tcp_pose()
-        out = {"tcp": Body(_xyz(position), _quat(rotation), label="TCP")}
+        several = len(cell.arms) > 1
+        out = {}
+        for name in cell.arms:
+            position, rotation = cell.tcp_pose(name)
+            key, label = (f"tcp/{name}", f"TCP {name}") if several else ("tcp", "TCP")
+            out[key] = Body(_xyz(position), _quat(rotation), label=label)
         for record in cell.cubes:
             pose = cell.cube_pose(record.id)
             if pose is not None:
@@ -183,16 +197,17 @@ class ConveyorCellPlant(Plant):
                     tuple(float(c) for c in record.rgb),
                     f"{record.id} {record.color}",
                 )
-        if self.camera is not None:
-            position, rotation = cell.camera_pose()
-            cfg = cell.config.camera
-            out["camera"] = Body(
+        for name in self.cameras:
+            position, rotation = cell.camera_pose(name)
+            cfg = cell.cameras[name].cfg
+            intrinsics = cell.camera_intrinsics(name)
+            out["camera" if len(cell.cameras) == 1 else f"camera/{name}"] = Body(
                 _xyz(position),
                 _quat(rotation),
-                label=self.camera,
-                intrinsics=tuple(tuple(float(v) for v in row) for row in cell.camera_intrinsics()),
+                label=name,
+                intrinsics=tuple(tuple(float(v) for v in row) for row in intrinsics),
                 image_size=(cfg.width, cfg.height),
-                device=self.camera,
+                device=name,
                 static=True,
             )
         belt = cell.config.belt
@@ -205,16 +220,21 @@ class ConveyorCellPlant(Plant):
             "belt",
             static=True,
         )
-        box = cell.config.container
-        floor = np.array(box.pose.xyz) - np.array([0.0, 0.0, box.wall_thickness / 2])
-        out["container"] = Body(
-            _xyz(floor),
-            _quat(box.pose.rotation()),
-            (box.inner_size[0], box.inner_size[1], box.wall_thickness),
-            (0.55, 0.4, 0.25),
-            "container (floor)",
-            static=True,
-        )
+        for name, (_, box) in cell.config.arm_layout().items():
+            floor = np.array(box.pose.xyz) - np.array([0.0, 0.0, box.wall_thickness / 2])
+            key, label = (
+                (f"container/{name}", f"container of {name} (floor)")
+                if several
+                else ("container", "container (floor)")
+            )
+            out[key] = Body(
+                _xyz(floor),
+                _quat(box.pose.rotation()),
+                (box.inner_size[0], box.inner_size[1], box.wall_thickness),
+                (0.55, 0.4, 0.25),
+                label,
+                static=True,
+            )
         return out
 
     def summary(self) -> dict[str, Any]:
@@ -249,45 +269,107 @@ def _int_or(value: Any, default: int) -> int:
     return value if isinstance(value, int) and not isinstance(value, bool) else default
 
 
+def _image_size(params: Mapping[str, Any], name: str, device: SpecDevice | None) -> tuple[int, int]:
+    """A camera's image (width, height): its device's parameters, else the cell's."""
+    width, height = DEFAULT_IMAGE
+    cameras = params.get("cameras")
+    entry = cameras.get(name) if isinstance(cameras, Mapping) else params.get("camera")
+    for source in (entry, device.params if device is not None else None):
+        if isinstance(source, Mapping):
+            width = _int_or(source.get("width"), width)
+            height = _int_or(source.get("height"), height)
+    return width, height
+
+
 def cell_params(request: PlantRequest) -> dict[str, Any]:
     """The CellConfig data the spec describes: plant.params, then the devices' parameters."""
+    from redcube.plant.config import device_names
+
     data = copy.deepcopy(dict(request.params))
-    arm, camera_device = request.devices.get("E1"), request.devices.get("R1")
-    if arm is not None and "gear_ratios" in arm.params:
-        data.setdefault("arm", {})["gear_ratios"] = arm.params["gear_ratios"]
-    if camera_device is not None:
-        camera = data.setdefault("camera", {})
+    arm_names, camera_names = device_names(data)
+    for name in arm_names:
+        arm = request.devices.get(name)
+        if arm is None or "gear_ratios" not in arm.params:
+            continue
+        entry = _entry(data, "arms", name, "arm")
+        if entry is not None:
+            entry["gear_ratios"] = arm.params["gear_ratios"]
+    for name in camera_names:
+        device = request.devices.get(name)
+        if device is None:
+            continue
+        entry = _entry(data, "cameras", name, "camera")
+        if entry is None:
+            continue
         for key in CAMERA_PARAMS:
-            if key in camera_device.params:
-                camera[key] = camera_device.params[key]
+            if key in device.params:
+                entry[key] = device.params[key]
     return data
+
+
+def _entry(data: dict[str, Any], many: str, name: str, one: str) -> dict[str, Any] | None:
+    """The cell parameters' entry of one arm or camera (made if missing), None if the
+    parameters there are not a mapping (the validation says so)."""
+    if many in data:
+        entries = data[many]
+        entry = entries.get(name) if isinstance(entries, dict) else None
+        if entry is None and isinstance(entries, dict):
+            entry = entries[name] = {}
+    else:
+        entry = data.setdefault(one, {})
+    return entry if isinstance(entry, dict) else None
 
 
 def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
     """The cell's configuration, or None and the problems located in the spec."""
     from pydantic import ValidationError
 
-    from redcube.plant.config import CellConfig
+    from redcube.plant.config import CellConfig, layout_problems, placement_problems
 
-    data = cell_params(request)
     problems: list[Problem | Diagnostic] = []
-    camera = data.get("camera")
-    if isinstance(camera, dict) and "pose" in camera:
-        try:
-            camera["pose"] = _urdf_pose(camera["pose"])
-        except ValueError as exc:
-            problems.append(Problem(("devices", "R1", "params", "pose"), f"camera pose: {exc}"))
-            return None, problems
+    for loc, message, key in layout_problems(request.params):
+        problems.append(Problem(("plant", "params", *loc), message, key=key))
+    if problems:
+        return None, problems
+    data = cell_params(request)
+    cameras = data.get("cameras")
+    entries = (
+        [(name, c, ("cameras", name)) for name, c in cameras.items()]
+        if isinstance(cameras, dict)
+        else [("R1", data.get("camera"), ("camera",))]
+    )
+    for name, camera, at in entries:
+        if isinstance(camera, dict) and "pose" in camera:
+            try:
+                camera["pose"] = _urdf_pose(camera["pose"])
+            except ValueError as exc:
+                device = request.devices.get(name)
+                where = (
+                    ("devices", name, "params", "pose")
+                    if device is not None and "pose" in device.params
+                    else ("plant", "params", *at, "pose")
+                )
+                problems.append(Problem(where, f"camera pose: {exc}"))
+                return None, problems
     bad = _non_finite(data)
     if bad is not None:
         problems.append(Problem(_spec_path(request, bad), "a number here is not finite"))
         return None, problems
     try:  # strictly, as JSON: a number is a number, not text or a boolean
-        return CellConfig.model_validate_json(json.dumps(data), strict=True), problems
+        config = CellConfig.model_validate_json(json.dumps(data), strict=True)
     except ValidationError as exc:
         for e in exc.errors():
             problems.append(Problem(_spec_path(request, tuple(e["loc"])), _message(e)))
         return None, problems
+    for loc, message in placement_problems(config):
+        problems.append(
+            Problem(
+                ("plant", "params", *loc),
+                message,
+                hint="move the arm's base further along the belt",
+            )
+        )
+    return (None if problems else config), problems
 
 
 def _non_finite(data: Any, at: tuple[Any, ...] = ()) -> tuple[Any, ...] | None:
@@ -314,10 +396,18 @@ def _spec_path(request: PlantRequest, loc: tuple[Any, ...]) -> tuple[str | int, 
         device = request.devices.get("R1")
         if device is not None and loc[1] in device.params:
             return ("devices", "R1", "params", *loc[1:])
+    if loc[:1] == ("cameras",) and len(loc) > 2 and loc[2] in CAMERA_PARAMS:
+        device = request.devices.get(str(loc[1]))
+        if device is not None and loc[2] in device.params:
+            return ("devices", str(loc[1]), "params", *loc[2:])
     if loc[:2] == ("arm", "gear_ratios"):
         device = request.devices.get("E1")
         if device is not None and "gear_ratios" in device.params:
             return ("devices", "E1", "params", *loc[1:])
+    if loc[:1] == ("arms",) and len(loc) > 2 and loc[2] == "gear_ratios":
+        device = request.devices.get(str(loc[1]))
+        if device is not None and "gear_ratios" in device.params:
+            return ("devices", str(loc[1]), "params", *loc[2:])
     return ("plant", "params", *loc)
 
 
@@ -357,6 +447,15 @@ def _cube(record: dict[str, Any]) -> dict[str, Any]:
         "t_release_s": record["release_s"],
         "grasp_error_mm": record["grasp_error_mm"],
     }
-    kept = ("yaw_deg", "lateral_m", "mass_kg", "belt_speed_mps", "end_s")
+    kept = (
+        "yaw_deg",
+        "lateral_m",
+        "mass_kg",
+        "belt_speed_mps",
+        "end_s",
+        "grasped_by",
+        "binned_by",
+        "shared",
+    )
     out.update({k: v for k, v in record.items() if k in kept})
     return out
