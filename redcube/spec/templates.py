@@ -525,7 +525,7 @@ class _Expander:
         self.count = 0
         self.instances: list[ir.Instance] = []
         self.devices: dict[str, Any] = {}
-        self.first_instance: Location | None = None
+        self.current: Location | None = None  # the instance being expanded
 
     def error(self, where: Location, message: str, hint: str | None = None) -> None:
         self.errors.append(Diagnostic(where, message, hint=hint))
@@ -624,6 +624,7 @@ class _Expander:
         if isinstance(where, InstanceLocation) and where.via:
             via += f", {where.via}"
         ctx = _Ctx(name, template, via, args)
+        self.current = where
         self.instances.append(ir.Instance(
             name, kind, tname, plain(template.where), plain(where),
             tuple((p, _flow(v), given) for p, (v, _, given) in args.items())))
@@ -694,8 +695,9 @@ class _Expander:
                 continue
             if name in self.devices:
                 first = self.keys.get(("devices", name))
-                self.error(self.at(kwhere, ctx), f"device '{name}' is declared twice"
-                           + (f" (first at {plain(first)})" if first else ""),
+                before = (f" (first {first.via})" if isinstance(first, InstanceLocation)
+                          and first.via else f" (first at {first})" if first else "")
+                self.error(self.at(kwhere, ctx), f"device '{name}' is declared twice{before}",
                            hint="give each instance its own device names (a parameter)")
                 continue
             self.keys[("devices", name)] = self.at(kwhere, ctx)
@@ -708,16 +710,17 @@ class _Expander:
             via = f"{via}, {where.via}"
         return InstanceLocation(where.file, where.line, where.col, via)
 
-    def grow(self, where: Location) -> None:
+    def grow(self) -> None:
         self.nodes += 1
         if self.nodes > MAX_EXPANDED_NODES:
+            where = self.current or Location(self.doc.file, 1, 1)
             self.error(where, f"the instances expand to more than {MAX_EXPANDED_NODES} nodes",
                        hint="each instance copies its template's body; use fewer or smaller")
             raise _TooBig
 
     def substitute(self, value: Any, src: _Src, rel: Path_, out: Path_, ctx: _Ctx) -> Any:
         where = src.value(rel)
-        self.grow(where)
+        self.grow()
         self.values[out] = self.at(where, ctx)
         if isinstance(value, dict):
             result: dict[str, Any] = {}
@@ -754,7 +757,7 @@ class _Expander:
 
     def copy(self, value: Any, src: _Src, rel: Path_, out: Path_, note: str) -> Any:
         where = src.value(rel)
-        self.grow(where)
+        self.grow()
         self.values[out] = InstanceLocation(where.file, where.line, where.col, note)
         if isinstance(value, dict):
             for k, v in value.items():

@@ -1,0 +1,34 @@
+# expect: 17:11: error: unknown key 'perod' (in instance a1 ( | hint: did you mean 'period_ms'?
+# expect: 17:11: error: unknown key 'perod' (in instance a2 ( | hint: did you mean 'period_ms'?
+# a mistake in a template's body, reported once for each instance
+redcube: 1
+name: counters
+templates:
+  counter:
+    meaning: a counter that counts to a limit
+    params:
+      sub: {type: name, meaning: the subsystem's name}
+      limit: {type: int, default: 5, meaning: where it stops}
+    agent:
+      subsystems:
+        ${sub}:
+          kind: control
+          period_ms: 10
+          perod: 3
+          memory:
+            n: {type: int, init: 0}
+          behaviours:
+            Count:
+              initial: n < ${limit}
+              terminal: true
+              transitions:
+                - target: memory
+                  set: {n: {value: 1}}
+            Stop:
+              initial: n >= ${limit}
+              terminal: true
+agents:
+  a1: {instance_of: counter, with: {sub: c}}
+  a2:
+    instance_of: counter
+    with: {sub: c, limit: 7}

@@ -1,0 +1,32 @@
+# expect: 30:3: error: instance 'a2' does not set parameter 'sub' of template 'counter' | hint: add 'sub: VALUE' under 'with' (name: the subsystem's name); it has no default
+# a parameter without a default, not set
+redcube: 1
+name: counters
+templates:
+  counter:
+    meaning: a counter that counts to a limit
+    params:
+      sub: {type: name, meaning: the subsystem's name}
+      limit: {type: int, default: 5, meaning: where it stops}
+    agent:
+      subsystems:
+        ${sub}:
+          kind: control
+          period_ms: 10
+          memory:
+            n: {type: int, init: 0}
+          behaviours:
+            Count:
+              initial: n < ${limit}
+              terminal: true
+              transitions:
+                - target: memory
+                  set: {n: {value: 1}}
+            Stop:
+              initial: n >= ${limit}
+              terminal: true
+agents:
+  a1: {instance_of: counter, with: {sub: c}}
+  a2:
+    instance_of: counter
+    with: {limit: 7}
