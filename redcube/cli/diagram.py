@@ -21,6 +21,7 @@ from redcube.spec.load import check_spec
 
 class View(StrEnum):
     structure = "structure"
+    system = "system"
     fsm = "fsm"
     dfd = "dfd"
     all = "all"

@@ -6,6 +6,11 @@ and every transition function in mathematical form with its DFD (figure); last, 
 steps with their reasons and the figures derived from them. Whatever extends the seed is
 marked with its reason. A spec with errors is described as far as it checked, after the
 list of its errors.
+
+A system of several agents is described as a system first: its agents, its inter-agent
+buffers (table) and the system view (figure), then the structure; then each agent in a
+section of its own, holding its subsystems' sections one level down. Subsystems are named
+by key (`a1.c`) wherever the text leaves their agent open.
 """
 
 from __future__ import annotations
@@ -30,15 +35,16 @@ from redcube.export.document import (
     strong,
     text,
 )
-from redcube.export.instances import instance_blocks
 from redcube.export.tables import (
     buffer_table,
     device_table,
     extension_note,
+    inter_agent_table,
     memory_table,
     time_tables,
 )
 from redcube.spec import ir
+from redcube.spec.check import inter_agent_buffers
 
 
 class _Figures:
@@ -66,11 +72,16 @@ def describe(system: ir.System, diagnostics: list[Diagnostic], *, source: str,
     blocks += _problems(diagnostics, source)
     blocks += _assumptions(system)
     blocks += _structure(system, figures)
-    blocks += instance_blocks(system)
-    for i, sub in enumerate(system.subsystems(), start=1):
-        blocks += _subsystem(sub, f"2.{i}", figures, system.facts)
-    blocks += _time_steps(system, f"2.{len(system.subsystems()) + 1}")
-    blocks += _properties(system, f"2.{len(system.subsystems()) + 2}")
+    if len(system.agents) > 1:
+        for i, agent in enumerate(system.agents.values(), start=1):
+            blocks += _agent(agent, f"2.{i}", figures, system.facts)
+        parts = len(system.agents)
+    else:
+        for i, sub in enumerate(system.subsystems(), start=1):
+            blocks += _subsystem(sub, f"2.{i}", figures, system.facts)
+        parts = len(system.subsystems())
+    blocks += _time_steps(system, f"2.{parts + 1}")
+    blocks += _properties(system, f"2.{parts + 2}")
     return Document(f"{system.name}: formal description", tuple(blocks), figures_dir)
 
 
@@ -113,6 +124,8 @@ def _structure(system: ir.System, figures: _Figures) -> list[Block]:
     n = len(system.agents)
     out.append(Paragraph((text(f"The system consists of {n} agent{'s' * (n != 1)}: "),
                           code(names), text("."))))
+    if n > 1:
+        out += _inter_agent(system, figures)
     for agent in system.agents.values():
         meaning = f" ({agent.meaning})" if agent.meaning else ""
         out.append(Paragraph((text("Agent "), code(agent.name), text(f"{meaning} consists of:"))))
@@ -126,21 +139,60 @@ def _structure(system: ir.System, figures: _Figures) -> list[Block]:
     return out
 
 
-def _subsystem(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ...]
-               ) -> list[Block]:
-    head = (code(sub.name), text(f": {sub.title}"))
-    out: list[Block] = [Heading(2, number, head)]
-    if sub.meaning:
-        out.append(Paragraph((text(sub.meaning[0].upper() + sub.meaning[1:] + "."),)))
-    out.append(Paragraph((text(f"Time step: {sub.period_ms} ms."),)))
-    out += _memory_and_buffers(sub, f"{number}.1")
-    out += _fsm(sub, f"{number}.2", figures, facts)
-    out += _transition_functions(sub, f"{number}.3", figures)
+def _inter_agent(system: ir.System, figures: _Figures) -> list[Block]:
+    """The system's inter-agent buffers (a table) and the system view (a figure)."""
+    links = inter_agent_buffers(system)
+    out: list[Block] = [Heading(3, "", (text("Inter-agent buffers"),))]
+    if not links:
+        out.append(Paragraph((text("The agents exchange no data: no buffer connects the control "
+                                   "subsystems of two agents."),)))
+    else:
+        n = len(links)
+        out.append(Paragraph((text(f"The control subsystems of the agents exchange data through "
+                                   f"{n} inter-agent buffer{'s' * (n != 1)}; each is written "
+                                   "by the first and read by the second at its own time "
+                                   "step:"),)))
+        out.append(inter_agent_table(links))
+    out.append(figures.figure("system", "The agents, the devices each binds, and the "
+                              "inter-agent buffers between them"))
     return out
 
 
-def _memory_and_buffers(sub: ir.Subsystem, number: str) -> list[Block]:
-    out: list[Block] = [Heading(3, number, (text("Internal memory and buffers"),))]
+def _agent(agent: ir.Agent, number: str, figures: _Figures, facts: tuple[str, ...]
+           ) -> list[Block]:
+    """One agent of several: its subsystems' sections, one level below its own."""
+    out: list[Block] = [Heading(2, number, (text("Agent "), code(agent.name)))]
+    if agent.meaning:
+        out.append(Paragraph((text(agent.meaning[0].upper() + agent.meaning[1:] + "."),)))
+    for i, sub in enumerate(agent.subsystems.values(), start=1):
+        out += _subsystem(sub, f"{number}.{i}", figures, facts, level=3)
+    return out
+
+
+def _subsystem(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ...],
+               level: int = 2) -> list[Block]:
+    head = (code(sub.key), text(f": {sub.title}"))
+    out: list[Block] = [Heading(level, number, head)]
+    if sub.meaning:
+        out.append(Paragraph((text(sub.meaning[0].upper() + sub.meaning[1:] + "."),)))
+    out.append(Paragraph((text(f"Time step: {sub.period_ms} ms."),)))
+    out += _memory_and_buffers(sub, f"{number}.1", level + 1)
+    out += _fsm(sub, f"{number}.2", figures, facts, level + 1)
+    out += _transition_functions(sub, f"{number}.3", figures, level + 1)
+    return out
+
+
+def peer_text(sub: ir.Subsystem, buf: ir.Buffer) -> str:
+    """The peer as the spec writes it: DEVICE, SUBSYSTEM.BUFFER or AGENT.SUBSYSTEM.BUFFER."""
+    if buf.peer_is_device:
+        return buf.peer
+    if buf.peer_agent is not None and buf.peer_agent != sub.agent:
+        return f"{buf.peer_agent}.{buf.peer}.{buf.peer_buffer}"
+    return f"{buf.peer}.{buf.peer_buffer}"
+
+
+def _memory_and_buffers(sub: ir.Subsystem, number: str, level: int = 3) -> list[Block]:
+    out: list[Block] = [Heading(level, number, (text("Internal memory and buffers"),))]
     if sub.memory:
         out += [Paragraph((strong("Internal memory"), text(" "), math(fx.subsystem_symbol(sub)),
                            text(":"))), memory_table(sub)]
@@ -148,8 +200,10 @@ def _memory_and_buffers(sub: ir.Subsystem, number: str) -> list[Block]:
         out.append(Paragraph((strong("Internal memory"), text(": none."))))
     for buf in (*sub.inputs.values(), *sub.outputs.values()):
         way = "from" if buf.direction == "in" else "to"
-        peer = buf.peer if buf.peer_is_device else f"{buf.peer}.{buf.peer_buffer}"
+        peer = peer_text(sub, buf)
         kind = "Input buffer" if buf.direction == "in" else "Output buffer"
+        if buf.peer_agent is not None and buf.peer_agent != sub.agent:
+            kind = "Inter-agent " + kind.lower()
         line: list = [strong(kind), text(" "), code(buf.name)]
         if buf.symbol:
             line += [text(" ("), math(buf.symbol), text(")")]
@@ -162,17 +216,18 @@ def _memory_and_buffers(sub: ir.Subsystem, number: str) -> list[Block]:
     return out
 
 
-def _fsm(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ...]) -> list[Block]:
+def _fsm(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ...],
+         level: int = 3) -> list[Block]:
     title = "FSM, behaviours, initial and terminal conditions"
-    out: list[Block] = [Heading(3, number, (text(title),))]
-    out.append(figures.figure(f"fsm_{sub.name}", f"The FSM of the {sub.title} {sub.name}"))
+    out: list[Block] = [Heading(level, number, (text(title),))]
+    out.append(figures.figure(f"fsm_{sub.key}", f"The FSM of the {sub.title} {sub.key}"))
     if not sub.behaviours:
-        out.append(Paragraph((text(f"No behaviour of {sub.name} checked; see the problems "
+        out.append(Paragraph((text(f"No behaviour of {sub.key} checked; see the problems "
                                    "above."),)))
         return out
     names = ", ".join(sub.behaviours)
     n = len(sub.behaviours)
-    out.append(Paragraph((text(f"{sub.name} has {n} behaviour{'s' * (n != 1)}: {names}. "
+    out.append(Paragraph((text(f"{sub.key} has {n} behaviour{'s' * (n != 1)}: {names}. "
                                "Whenever none is active, the one whose initial condition "
                                "holds is selected; it runs until its terminal condition "
                                "holds."),)))
@@ -185,17 +240,18 @@ def _fsm(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ..
         line += extension_note(b.extension)
         out.append(Paragraph(tuple(line)))
         out.append(Formula(fx.conditions_formula(sub, b, table)))
-    proven = [f.partition(": ")[2] for f in facts if f.startswith(f"{sub.name}: ")]
+    proven = [f.partition(": ")[2] for f in facts if f.startswith(f"{sub.key}: ")]
     if proven:
         out.append(Paragraph((strong("Checked"), text(": " + "; ".join(proven) + "."))))
     return out
 
 
-def _transition_functions(sub: ir.Subsystem, number: str, figures: _Figures) -> list[Block]:
-    out: list[Block] = [Heading(3, number, (text("Transition functions"),))]
+def _transition_functions(sub: ir.Subsystem, number: str, figures: _Figures, level: int = 3
+                          ) -> list[Block]:
+    out: list[Block] = [Heading(level, number, (text("Transition functions"),))]
     table = fx.symbols(sub)
     for b in sub.behaviours.values():
-        out.append(Heading(4, "", (text("Behaviour "), code(b.name))))
+        out.append(Heading(level + 1, "", (text("Behaviour "), code(b.name))))
         for tr in b.transitions:
             out += _transition(sub, b, tr, table)
         if not any(tr.target == "memory" for tr in b.transitions):
@@ -204,8 +260,8 @@ def _transition_functions(sub: ir.Subsystem, number: str, figures: _Figures) -> 
                                   math(f"{{}}^{{{sym}}}c^{{i+1}} = {{}}^{{{sym}}}c^{{i}}"),
                                   text("."))))
         if b.transitions:
-            out.append(figures.figure(f"dfd_{sub.name}_{b.name}",
-                                      f"The transition functions of {sub.name}'s behaviour "
+            out.append(figures.figure(f"dfd_{sub.key}_{b.name}",
+                                      f"The transition functions of {sub.key}'s behaviour "
                                       f"{b.name}"))
     return out
 

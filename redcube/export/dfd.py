@@ -31,7 +31,7 @@ def block_label(block: ir.BlockUse) -> str:
 
 
 def dfd_name(sub: ir.Subsystem, behaviour: ir.Behaviour) -> str:
-    return f"dfd_{sub.name}_{behaviour.name}"
+    return f"dfd_{sub.key}_{behaviour.name}"
 
 
 def target_title(tr: ir.Transition) -> str:
@@ -45,7 +45,7 @@ class _DfdBuilder:
     def __init__(self, sub: ir.Subsystem, behaviour: ir.Behaviour) -> None:
         self.sub, self.behaviour = sub, behaviour
         self.g = GraphBuilder(dfd_name(sub, behaviour),
-                              f"{sub.name}.{behaviour.name}: transition functions", "LR")
+                              f"{sub.key}.{behaviour.name}: transition functions", "LR")
         self.producer: dict[str, str] = {}
 
     def build(self) -> Graph:

@@ -2,8 +2,12 @@
 
 File names (one file per view and subsystem/behaviour, the extension by format):
 - `structure.<ext>`: the whole system;
+- `system.<ext>`: the agents and their links, when the system has several agents;
 - `fsm_<subsystem>.<ext>`: one per subsystem;
 - `dfd_<subsystem>_<behaviour>.<ext>`: one per behaviour that has transition functions.
+
+A subsystem is named by its key (`ir.Subsystem.key`): `c` in a system of one agent,
+`a1.c` in one of several, so that two agents' subsystems `c` get files of their own.
 
 A name longer than MAX_STEM characters (names may be as long as one likes; a file name has
 at most 255 bytes) is cut, with a hash of the whole name after it, so that each diagram
@@ -28,10 +32,10 @@ from redcube.export.dfd import dfd_graph
 from redcube.export.dot import to_dot
 from redcube.export.graph import Graph
 from redcube.export.mermaid import to_mermaid
-from redcube.export.views import fsm_graph, structure_graph
+from redcube.export.views import fsm_graph, structure_graph, system_graph
 from redcube.spec import ir
 
-VIEWS = ("structure", "fsm", "dfd")
+VIEWS = ("structure", "system", "fsm", "dfd")
 MAX_STEM = 120
 """The longest file name stem of a diagram (longer names are cut and hashed)."""
 TEXT_FORMATS = {"dot": ".dot", "mermaid": ".mmd"}
@@ -69,20 +73,23 @@ class WriteResult:
 
 
 def diagrams(system: ir.System, views: Iterable[str] = VIEWS) -> list[Diagram]:
-    """Every diagram of the requested views, in a fixed order: structure, FSMs, DFDs."""
+    """Every diagram of the requested views, in a fixed order: structure, system (only
+    with several agents), FSMs, DFDs."""
     wanted = set(views)
     out: list[Diagram] = []
     if "structure" in wanted:
         out.append(Diagram("structure", "structure", structure_graph(system)))
+    if "system" in wanted and len(system.agents) > 1:
+        out.append(Diagram("system", "system", system_graph(system)))
     subs = system.subsystems()
     if "fsm" in wanted:
-        out += [Diagram("fsm", f"fsm_{s.name}", fsm_graph(s), s.name) for s in subs]
+        out += [Diagram("fsm", f"fsm_{s.key}", fsm_graph(s), s.key) for s in subs]
     if "dfd" in wanted:
         for s in subs:
             for b in s.behaviours.values():
                 if b.transitions:
                     g = dfd_graph(s, b)
-                    out.append(Diagram("dfd", g.name, g, s.name, b.name))
+                    out.append(Diagram("dfd", g.name, g, s.key, b.name))
     return out
 
 

@@ -16,6 +16,7 @@ EXTENSION_COLOR = "#b05000"
 
 _NODE_STYLE: dict[str, dict[str, str]] = {
     "subsystem": {"shape": "box", "style": "rounded,filled", "fillcolor": "#dbe7f4"},
+    "agent": {"shape": "box", "style": "rounded,filled,bold", "fillcolor": "#c9dcef"},
     "device": {"shape": "box3d", "style": "filled", "fillcolor": "#e8e8e8"},
     "buffer": {"shape": "box", "style": "filled", "fillcolor": "#fff3c4"},
     "memory": {"shape": "cylinder", "style": "filled", "fillcolor": "#e3f1df"},
@@ -30,6 +31,7 @@ _NODE_STYLE: dict[str, dict[str, str]] = {
 _LEFT_JUSTIFIED = {"buffer", "device"}
 _EDGE_STYLE: dict[str, dict[str, str]] = {
     "data": {},
+    "link": {"penwidth": "2", "color": "#2a5a8a"},
     "select": {"penwidth": "1.4"},
     "end": {"style": "dashed"},
     "start": {},

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 NODE_KINDS = (
     "subsystem",  # a subsystem's core, in the structure view
+    "agent",  # a whole agent, in the system view
     "device",  # a real effector or real receptor
     "buffer",  # an input or output buffer with its fields
     "memory",  # internal memory: a whole memory, or one field of it
@@ -28,6 +29,7 @@ NODE_KINDS = (
 )
 EDGE_KINDS = (
     "data",  # data flowing (buffers, DFD)
+    "link",  # data flowing between agents (an inter-agent buffer)
     "select",  # selection -> behaviour, labelled with the initial condition
     "end",  # behaviour -> selection, taken when the terminal condition holds
     "start",  # start -> selection

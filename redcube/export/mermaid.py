@@ -21,6 +21,7 @@ from redcube.export.graph import Cluster, Edge, Graph, Node
 
 _SHAPES: dict[str, tuple[str, str]] = {
     "subsystem": ("(", ")"),
+    "agent": ("([", "])"),
     "device": ("[[", "]]"),
     "buffer": ("[", "]"),
     "memory": ("[(", ")]"),
@@ -32,9 +33,17 @@ _SHAPES: dict[str, tuple[str, str]] = {
     "value": (">", "]"),
     "note": (">", "]"),
 }
-_ARROWS = {"data": "-->", "select": "==>", "end": "-.->", "start": "-->", "memory": "<-->"}
+_ARROWS = {
+    "data": "-->",
+    "link": "==>",
+    "select": "==>",
+    "end": "-.->",
+    "start": "-->",
+    "memory": "<-->",
+}
 _CLASSES = {
     "k_subsystem": "fill:#dbe7f4,stroke:#4a6a8a",
+    "k_agent": "fill:#c9dcef,stroke:#2a5a8a,stroke-width:2px",
     "k_device": "fill:#e8e8e8,stroke:#555555",
     "k_buffer": "fill:#fff3c4,stroke:#8a7a3a",
     "k_memory": "fill:#e3f1df,stroke:#4a7a4a",

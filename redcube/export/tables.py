@@ -93,6 +93,17 @@ def buffer_table(buf: ir.Buffer) -> Table:
     return Table(FIELD_HEADER[:5], rows, FIELD_WIDTHS[:5])
 
 
+def inter_agent_table(links: list[tuple[ir.Subsystem, ir.Buffer]]) -> Table:
+    """One row per inter-agent buffer: the writing end, the reading end, the fields."""
+    rows = []
+    for sub, buf in links:
+        fields = ", ".join(f"{n}: {f.vtype}" for n, f in buf.fields.items())
+        meaning = buf.meaning or ""
+        rows.append(((code(f"{sub.key}.{buf.name}"),), (code(f"{buf.peer_key}.{buf.peer_buffer}"),),
+                     (text(fields),), (text(meaning),)))
+    return Table(("From", "To", "Fields", "Meaning"), tuple(rows), ("l", "l", "p{4cm}", "p{4cm}"))
+
+
 def device_table(system: ir.System) -> Table:
     header = ("Device", "Kind", "Time step", "Port", "Symbol", "Meaning", "Type", "Unit")
     rows = []
@@ -135,7 +146,7 @@ def _steps_rows(system: ir.System) -> list[tuple[Inline, ...]]:
             if control is not None and s is not control:
                 r = Fraction(control.period_ms, s.period_ms)
                 ratio = str(r.numerator) if r.denominator == 1 else f"{r.numerator}/{r.denominator}"
-            rows.append(((code(s.name),), (math(fx.subsystem_symbol(s)),), (text(s.title),),
+            rows.append(((code(s.key),), (math(fx.subsystem_symbol(s)),), (text(s.title),),
                          (text(f"{s.period_ms} ms"),), (text(ratio),),
                          (text(s.period_reason or "—"),)))
     for d in system.devices.values():
@@ -146,7 +157,7 @@ def _steps_rows(system: ir.System) -> list[tuple[Inline, ...]]:
 
 
 def _travel_rows(system: ir.System) -> list[tuple[Inline, ...]]:
-    periods = {s.name: s.period_ms for s in system.subsystems()}
+    periods = {s.key: s.period_ms for s in system.subsystems()}
     periods |= {d.name: d.period_ms for d in system.devices.values()}
     rows: list[tuple[Inline, ...]] = []
     for a in system.assumptions.values():
@@ -168,7 +179,7 @@ def time_tables(system: ir.System) -> list[Block]:
                               ("l", "l", "l", "l", "l", "p{4.5cm}"))]
     derived = [(f, s) for s in system.subsystems() for f in s.memory.values() if f.derived]
     for f, s in derived:
-        out.append(Paragraph((code(f"{s.name}.{f.name}"), text(" = "), text(str(f.init)),
+        out.append(Paragraph((code(f"{s.key}.{f.name}"), text(" = "), text(str(f.init)),
                               text(f" = {f.derived}."))))
     travel = _travel_rows(system)
     if travel:

@@ -3,7 +3,13 @@
 Structure (the seed's figures 1 and 2): each agent is a cluster of its subsystems; each
 subsystem is a cluster of its core (name and time step), its internal memory and its
 buffers; edges run from every output buffer to the input buffer (or real effector) it is
-copied to, and from every real receptor or effector to the input buffer it fills.
+copied to, and from every real receptor or effector to the input buffer it fills. An
+inter-agent buffer's edge runs between two agents' clusters and is drawn as a link.
+Subsystems are named by key (`Subsystem.key`), so two agents' subsystems `c` are two nodes.
+
+System (when there are several agents): one node per agent and per device, an edge per
+inter-agent buffer from the sending agent to the receiving one, labelled with the two
+buffers and the fields, and an edge between each device and the agent that binds it.
 
 FSM (figures 3, 10, 16): the formalism selects a behaviour whenever none is active, by the
 one initial condition that holds, and returns to selection when the active behaviour's
@@ -54,17 +60,47 @@ def structure_graph(system: ir.System) -> Graph:
     return g.build()
 
 
+def inter_agent(sub: ir.Subsystem, buf: ir.Buffer) -> bool:
+    """Whether `buf` connects `sub` to a subsystem of another agent."""
+    return buf.peer_agent is not None and buf.peer_agent != sub.agent
+
+
+def system_graph(system: ir.System) -> Graph:
+    """The agents, the devices each binds, and the inter-agent buffers between them."""
+    g = GraphBuilder("system", f"{system.name}: agents and their links", "LR")
+    for agent in system.agents.values():
+        lines = [f"agent {agent.name}"]
+        lines += [f"{s.name}: {s.title}, Δt = {s.period_ms} ms" for s in agent.subsystems.values()]
+        g.node(f"agent:{agent.name}", "\n".join(lines), "agent")
+    for dev in system.devices.values():
+        g.node(f"dev:{dev.name}", f"{dev.name}\n{dev.kind.replace('_', ' ')}", "device")
+    for sub in system.subsystems():
+        own = f"agent:{sub.agent}"
+        for buf in sub.outputs.values():
+            if buf.peer_is_device:
+                g.edge(own, f"dev:{buf.peer}")
+            elif inter_agent(sub, buf):
+                fields = ", ".join(field_line(f) for f in buf.fields.values())
+                text = f"{sub.name}.{buf.name} → {buf.peer}.{buf.peer_buffer}\n{fields}"
+                g.edge(own, f"agent:{buf.peer_agent}", text, kind="link")
+        for buf in sub.inputs.values():
+            if buf.peer_is_device:
+                g.edge(f"dev:{buf.peer}", own)
+    return g.build()
+
+
 def _subsystem_cluster(g: GraphBuilder, sub: ir.Subsystem, parent: str) -> None:
-    cluster = g.cluster(f"sub:{sub.name}", f"{sub.name}: {sub.title}", "subsystem", parent)
-    core = g.node(f"sub:{sub.name}.core", f"{sub.name}\nΔt = {sub.period_ms} ms", "subsystem",
+    key = sub.key
+    cluster = g.cluster(f"sub:{key}", f"{sub.name}: {sub.title}", "subsystem", parent)
+    core = g.node(f"sub:{key}.core", f"{sub.name}\nΔt = {sub.period_ms} ms", "subsystem",
                   cluster=cluster)
     if sub.memory:
         lines = ["memory", *(field_line(f) for f in sub.memory.values())]
-        memory = g.node(f"mem:{sub.name}", "\n".join(lines), "memory", cluster=cluster,
+        memory = g.node(f"mem:{key}", "\n".join(lines), "memory", cluster=cluster,
                         extension=any(f.extension for f in sub.memory.values()))
         g.edge(core, memory, kind="memory")
     for buf in (*sub.inputs.values(), *sub.outputs.values()):
-        node = g.node(f"buf:{sub.name}.{buf.name}", buffer_label(buf), "buffer", cluster=cluster,
+        node = g.node(f"buf:{key}.{buf.name}", buffer_label(buf), "buffer", cluster=cluster,
                       extension=_buffer_is_extension(buf))
         if buf.direction == "in":
             g.edge(node, core)
@@ -75,13 +111,13 @@ def _subsystem_cluster(g: GraphBuilder, sub: ir.Subsystem, parent: str) -> None:
 def _buffer_edges(g: GraphBuilder, sub: ir.Subsystem) -> None:
     """Output buffer → peer input buffer or real effector; real device → input buffer."""
     for buf in sub.outputs.values():
-        own = f"buf:{sub.name}.{buf.name}"
-        peer = f"dev:{buf.peer}" if buf.peer_is_device else f"buf:{buf.peer}.{buf.peer_buffer}"
+        own = f"buf:{sub.key}.{buf.name}"
+        peer = f"dev:{buf.peer}" if buf.peer_is_device else f"buf:{buf.peer_key}.{buf.peer_buffer}"
         if g.has(peer):
-            g.edge(own, peer)
+            g.edge(own, peer, kind="link" if inter_agent(sub, buf) else "data")
     for buf in sub.inputs.values():
         if buf.peer_is_device and g.has(f"dev:{buf.peer}"):
-            g.edge(f"dev:{buf.peer}", f"buf:{sub.name}.{buf.name}")
+            g.edge(f"dev:{buf.peer}", f"buf:{sub.key}.{buf.name}")
 
 
 def never(node: Predicate) -> bool:
@@ -96,9 +132,9 @@ def behaviour_label(b: ir.Behaviour) -> str:
 
 def fsm_graph(sub: ir.Subsystem) -> Graph:
     """The subsystem's FSM: start → selection → behaviour (initial) → selection (terminal)."""
-    g = GraphBuilder(f"fsm_{sub.name}", f"{sub.name}: FSM of the {sub.title}", "TB")
+    g = GraphBuilder(f"fsm_{sub.key}", f"{sub.key}: FSM of the {sub.title}", "TB")
     if not sub.behaviours:
-        g.node("fsm:none", f"no behaviour of {sub.name} was built\n(see the errors)", "note")
+        g.node("fsm:none", f"no behaviour of {sub.key} was built\n(see the errors)", "note")
         return g.build()
     g.node(START, "", "start")
     g.node(SELECT, "selection", "selection")

@@ -18,10 +18,11 @@ MINIMAL = GOOD / "minimal.yaml"
 
 def test_two_agents_may_each_have_a_subsystem_c_and_keys_tell_them_apart() -> None:
     system = load_spec(TWO)
-    assert [s.key for s in system.subsystems()] == ["a1.c", "a1.ticker", "a2.c"]
+    assert [s.key for s in system.subsystems()] == ["a1.c", "a1.ticker", "a2.c", "a2.show"]
     assert system.subsystem("a2.c").agent == "a2"
     assert system.subsystem("a2.c").period_ms == 40
     assert set(system.agents["a1"].subsystems) == {"c", "ticker"}
+    assert set(system.agents["a2"].subsystems) == {"c", "show"}
 
 
 def test_inter_agent_buffers_carry_the_peer_agent_and_key() -> None:
@@ -33,6 +34,13 @@ def test_inter_agent_buffers_carry_the_peer_agent_and_key() -> None:
     assert list(back.fields) == ["n"]  # declared at the other end only
     ticks = system.subsystem("a1.c").inputs["x_ticks"]
     assert (ticks.peer_agent, ticks.peer_key) == ("a1", "a1.ticker")
+    lamp = system.subsystem("a2.show").outputs["lamp_cmd"]
+    assert (lamp.peer, lamp.peer_agent, lamp.peer_key, lamp.peer_buffer) == (
+        "lamp",
+        None,
+        None,
+        None,
+    )
     links = [(s.key, b.name) for s, b in inter_agent_buffers(system)]
     assert links == [("a1.c", "out_x"), ("a2.c", "out_x")]
     assert [(a.key, b.key) for a, b in linked_controls(system)] == [("a1.c", "a2.c")]
@@ -66,13 +74,18 @@ def test_validate_proves_each_subsystem_and_prints_the_inter_agent_buffers() -> 
     result = CliRunner().invoke(app, ["validate", str(TWO)])
     assert result.exit_code == 0, result.output
     lines = result.output.splitlines()
-    assert lines[0] == f"{TWO}: valid: 2 agents, 3 subsystems, 5 behaviours, 2 blocks"
+    assert lines[0] == f"{TWO}: valid: 2 agents, 4 subsystems, 7 behaviours, 2 blocks"
     assert lines[1:4] == [
         "  inter-agent buffers (2):",
         "    a1.c.out_x -> a2.c.in_x (n: int)",
         "    a2.c.out_x -> a1.c.in_x (n: int)",
     ]
-    for key, names in [("a1.c", "Send, Take"), ("a1.ticker", "Tick"), ("a2.c", "Idle, Answer")]:
+    for key, names in [
+        ("a1.c", "Send, Take"),
+        ("a1.ticker", "Tick"),
+        ("a2.c", "Idle, Answer"),
+        ("a2.show", "Idle, Show"),
+    ]:
         assert f"  {key}: initial conditions of {names} are mutually exclusive" in result.output
     assert "warning" not in result.output
 
@@ -81,7 +94,7 @@ def test_validate_quiet_prints_no_buffers() -> None:
     result = CliRunner().invoke(app, ["validate", "-q", str(TWO)])
     assert result.exit_code == 0
     assert result.output.strip().splitlines() == [
-        f"{TWO}: valid: 2 agents, 3 subsystems, 5 behaviours, 2 blocks"
+        f"{TWO}: valid: 2 agents, 4 subsystems, 7 behaviours, 2 blocks"
     ]
 
 

@@ -1,7 +1,8 @@
 # Two agents, each with a control subsystem `c`, handing a counter back and forth through
 # inter-agent buffers: a1.c sends its count to a2.c, which sends back the count plus one.
 # Agent a1 also has a virtual receptor that ticks, to show an agent's private subsystem
-# beside its inter-agent link.
+# beside its inter-agent link, and agent a2 a virtual effector that drives a device, which
+# belongs to a2 alone (the spec names no plant: the devices run on the scripted plant).
 redcube: 1
 name: two_counters
 description: Two control subsystems of different agents exchanging a counter.
@@ -76,6 +77,10 @@ agents:
             to: a1.c.in_x
             fields:
               n: {type: int}
+          shown:
+            to: show.shown
+            fields:
+              n: {type: int}
         behaviours:
           Idle:
             initial: not new(in_x)
@@ -91,6 +96,33 @@ agents:
                   - call: redcube.agents.examples.counter:increment
                     in: {value: in_x.n}
                 set: {n: next}
+              - target: shown
+                set: {n: in_x.n}
+      show:
+        kind: virtual_effector
+        period_ms: 40
+        inputs:
+          shown: {from: c.shown}
+        outputs:
+          lamp_cmd:
+            to: lamp
+        behaviours:
+          Idle:
+            initial: not new(shown)
+            terminal: true
+          Show:
+            initial: new(shown)
+            terminal: true
+            transitions:
+              - target: lamp_cmd
+                set: {level: shown.n}
+devices:
+  lamp:
+    kind: real_effector
+    period_ms: 40
+    meaning: a lamp that shows a2's last count
+    inputs:
+      level: {type: int}
 assumptions:
   speed:
     value: 0.5
