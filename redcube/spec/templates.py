@@ -56,7 +56,7 @@ _IDENT = re.compile(IDENT)
 _PLAIN = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")
 _TEMPLATE_KEYS = ("meaning", "params", "agent", "subsystem", "devices", "file", "template")
 _PARAM_KEYS = ("type", "default", "meaning")
-_INSTANCE_KEYS = ("instance_of", "with", "meaning")
+_INSTANCE_KEYS = ("instance_of", "with", "meaning", "patch")
 
 
 @dataclass(frozen=True, order=True)
@@ -113,6 +113,9 @@ class InstanceModel(_Strict):
     with_: dict[Ident, Any] = Field(default_factory=dict, alias="with",
                                     description="parameter -> value")
     meaning: str | None = None
+    patch: dict[str, Any] | None = Field(
+        None, description="changes to the body: a mapping merges, a value replaces, null removes"
+    )
 
 
 class SourceAgentModel(AgentModel):
@@ -559,7 +562,26 @@ class _Expander:
         out["agents"] = new_agents
         if self.devices or "devices" in out:
             out["devices"] = self.devices
+        self.prune(out)
         return out
+
+    def prune(self, data: dict[str, Any]) -> None:
+        """Keep the places of what the data holds: an instance's own keys and what a patch
+        replaced are gone, and a place left over must not answer for a new path."""
+        keys: dict[Path_, Location] = {}
+        values: dict[Path_, Location] = {}
+        todo: list[tuple[Path_, Any]] = [((), data)]
+        while todo:
+            path, value = todo.pop()
+            if path in self.values:
+                values[path] = self.values[path]
+            if path in self.keys:
+                keys[path] = self.keys[path]
+            if isinstance(value, dict):
+                todo += [(path + (k,), v) for k, v in value.items()]
+            elif isinstance(value, list):
+                todo += [(path + (i,), v) for i, v in enumerate(value)]
+        self.keys, self.values = keys, values
 
     def subsystems_of(self, agent_name: str, agent: Any, path: Path_,
                       namespace: dict[str, _Template], stack: tuple[str, ...]) -> Any:
@@ -629,19 +651,47 @@ class _Expander:
             name, kind, tname, plain(template.where), plain(where),
             tuple((p, _flow(v), given) for p, (v, _, given) in args.items())))
         body = self.substitute(template.body, template.body_src, (), out, ctx)
-        if "meaning" in raw and isinstance(body, dict):
-            body["meaning"] = raw["meaning"]
-            self.keys[out + ("meaning",)] = src.key(("meaning",))
-            self.values[out + ("meaning",)] = src.value(("meaning",))
         if template.devices is not None and template.devices_src is not None:
             self.add_devices(template, ctx)
         inner = (*stack, key)
         if _is_instance(body):
-            return self.instance(name, body, self.out_src(out), out, template.namespace, kind,
+            body = self.instance(name, body, self.out_src(out), out, template.namespace, kind,
                                  inner)
-        if kind == "agent":
-            return self.subsystems_of(name, body, out, template.namespace, inner)
+        elif kind == "agent":
+            body = self.subsystems_of(name, body, out, template.namespace, inner)
+        if isinstance(body, dict) and "meaning" in raw:
+            body["meaning"] = raw["meaning"]
+            self.keys[out + ("meaning",)] = src.key(("meaning",))
+            self.values[out + ("meaning",)] = src.value(("meaning",))
+        if isinstance(body, dict) and "patch" in raw:
+            if not isinstance(raw["patch"], dict):
+                self.error(src.value(("patch",)), "patch: expected a mapping of what to change",
+                           hint="patch: {subsystems: {c: {memory: {k: {init: 2}}}}}")
+                return None
+            body = self.merge(body, raw["patch"], src.at("patch"), (), out, name)
         return body
+
+    def merge(self, base: dict[str, Any], patch: dict[str, Any], src: _Src, rel: Path_,
+              out: Path_, name: str) -> dict[str, Any]:
+        """The body with an instance's patch: a mapping merges key by key, any other value
+        replaces what the body has there, and null removes the key."""
+        result = dict(base)
+        for k, v in patch.items():
+            path, here = out + (k,), rel + (k,)
+            if v is None:
+                if k not in result:
+                    self.error(src.key(here), f"the patch of instance '{name}' removes '{k}', "
+                               "which the body does not have",
+                               hint=did_you_mean(k, result) or f"the body has: "
+                               f"{', '.join(map(str, result))}")
+                    continue
+                del result[k]
+            elif isinstance(v, dict) and isinstance(result.get(k), dict):
+                result[k] = self.merge(result[k], v, src, here, path, name)
+            else:
+                self.keys[path] = src.key(here)
+                result[k] = self.copy(copy.deepcopy(v), src, here, path, "")
+        return result
 
     def arguments(self, name: str, raw: dict[str, Any], src: _Src, template: _Template
                   ) -> dict[str, tuple[Any, _Src, bool]] | None:
@@ -756,13 +806,13 @@ class _Expander:
         return self.copy(copy.deepcopy(value), vsrc, (), out, note)
 
     def copy(self, value: Any, src: _Src, rel: Path_, out: Path_, note: str) -> Any:
+        """Copy `value` to `out` with its places (and `note`, what brought it there)."""
         where = src.value(rel)
         self.grow()
-        self.values[out] = InstanceLocation(where.file, where.line, where.col, note)
+        self.values[out] = _noted(where, note)
         if isinstance(value, dict):
             for k, v in value.items():
-                kw = src.key(rel + (k,))
-                self.keys[out + (k,)] = InstanceLocation(kw.file, kw.line, kw.col, note)
+                self.keys[out + (k,)] = _noted(src.key(rel + (k,)), note)
                 self.copy(v, src, rel + (k,), out + (k,), note)
         elif isinstance(value, list):
             for i, v in enumerate(value):
@@ -801,6 +851,10 @@ class _Expander:
                            hint="give the parameter a name as its value")
                 return None
         return self.text(key, where, ctx)
+
+
+def _noted(where: Location, note: str) -> Location:
+    return InstanceLocation(where.file, where.line, where.col, note) if note else where
 
 
 def _kind_words(value: Any) -> str:

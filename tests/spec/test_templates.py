@@ -366,3 +366,49 @@ def test_a_body_without_parameters_is_copied_as_it_is(body: Any) -> None:
 def test_check_doc_expands_a_document_read_elsewhere() -> None:
     doc = parse_yaml(INSTANCES.read_text(), str(INSTANCES))
     assert check_doc(doc).ok
+
+
+PATCHED = COUNTER.replace(
+    "    with: {sub: c, limit: 7, home: {xyz: [1, 2, 3], rpy: [0, 0, 0]}}\n",
+    """    with: {sub: c, limit: 7}
+    patch:
+      subsystems:
+        c:
+          memory:
+            k: {type: int, init: 3}
+            note: null
+          behaviours:
+            Count: {initial: n < k}
+            Stop: {initial: n >= k}
+""",
+)
+
+
+def test_a_patch_adds_replaces_and_removes(tmp_path: Path) -> None:
+    doc = _expanded(PATCHED)
+    c = doc.data["agents"]["two"]["subsystems"]["c"]
+    assert set(c["memory"]) == {"n", "home", "k"}
+    assert c["behaviours"]["Count"] == {
+        "initial": "n < k", "terminal": True,
+        "transitions": [{"target": "memory", "set": {"n": {"value": 1}}}],
+    }
+    assert "k" not in doc.data["agents"]["one"]["subsystems"]["c"]["memory"]
+    # a patched value is located where the instance writes it
+    line = PATCHED.splitlines().index("            Stop: {initial: n >= k}") + 1
+    where = doc.value_locations[("agents", "two", "subsystems", "c", "behaviours", "Stop",
+                                 "initial")]
+    assert (where.line, type(where)) == (line, templates.Location)
+    spec = tmp_path / "s.yaml"
+    spec.write_text(PATCHED.replace("Stop: {initial: n >= k}", "Stop: {initial: n >= kk}"))
+    (d,) = check_spec(spec).errors
+    assert d.location.line == line and "unknown name 'kk'" in d.message
+    assert "in instance" not in d.message
+    spec.write_text(PATCHED)
+    assert check_spec(spec).ok
+
+
+def test_a_patch_that_removes_what_is_not_there_is_located() -> None:
+    (message,) = _refused(PATCHED.replace("note: null", "nite: null"))
+    line = PATCHED.splitlines().index("            note: null") + 1
+    assert f"<string>:{line}:13: error: the patch of instance 'two' removes 'nite'" in message
+    assert "did you mean 'note'?" in message
