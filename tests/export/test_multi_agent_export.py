@@ -142,3 +142,14 @@ def test_the_latex_description_of_two_agents(two, tmp_path: Path) -> None:
                              cwd=tmp_path, capture_output=True, text=True, timeout=300,
                              check=False)
         assert run.returncode == 0, run.stdout[-2000:]
+
+
+def test_the_system_view_shown_in_the_docs_is_what_diagram_writes() -> None:
+    import re
+
+    doc = (ROOT / "docs" / "diagrams.md").read_text(encoding="utf-8")
+    shown = re.search(r"token-ring example, as Mermaid:.*?```mermaid\n(.*?)```", doc, re.S)
+    assert shown is not None
+    ring = load_spec(ROOT / "specs" / "examples" / "token_ring.yaml")
+    view = next(d for d in diagrams(ring) if d.name == "system")
+    assert shown.group(1) == render_text(view, "mermaid")
