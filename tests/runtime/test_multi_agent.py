@@ -19,6 +19,11 @@ from tests.runtime.helpers import load, run_trace, steps_of, without_timing, wri
 TOKEN_RING = SPECS / "examples" / "token_ring.yaml"
 
 
+def ring_copy(tmp_path: Path) -> Path:
+    """The example copied where its trace may be written (run_trace writes it beside)."""
+    return write_spec(tmp_path, TOKEN_RING.read_text(encoding="utf-8"), "token_ring.yaml")
+
+
 def agent(name: str, prev: str, nxt: str, *, period: int, hold: int, has: bool, receptor=None):
     """An agent whose control subsystem `c` keeps a token for `hold` steps and passes it to
     agent `nxt` (input from `prev`), with an optional private virtual receptor `r` of
@@ -124,7 +129,7 @@ def hand_overs(records: list[dict]) -> tuple[list[tuple], list[tuple]]:
 
 
 def test_the_token_ring_hands_the_token_over_at_the_takers_next_step(tmp_path):
-    records, interp = run_trace(TOKEN_RING, 1000)
+    records, interp = run_trace(ring_copy(tmp_path), 1000)
     assert set(interp.runners) == {"a1.c", "a2.c"}
     sent, taken = hand_overs(records)
     assert [s[2] for s in sent] == list(range(1, len(sent) + 1))  # every pass counted once
@@ -148,7 +153,7 @@ def test_the_token_ring_hands_the_token_over_at_the_takers_next_step(tmp_path):
 
 
 def test_new_on_an_inter_agent_buffer_is_consumed_by_the_step_that_reads_it(tmp_path):
-    records, _ = run_trace(TOKEN_RING, 600)
+    records, _ = run_trace(ring_copy(tmp_path), 600)
     for sub in ("a1.c", "a2.c"):
         takes = [r for r in steps_of(records, sub) if r["behaviour"] == "Take"]
         assert takes and all(r["consumed"] == ["x_t"] for r in takes)
