@@ -642,7 +642,11 @@ class Builder:
         me = f"{agent}.{sub}.{name}" if across else f"{sub}.{name}"  # how the peer names us
         shown = f"{peer_agent}.{peer}" if across else peer
         if not across and peer == sub:
-            self.error(path, "a buffer cannot connect a subsystem to itself")
+            self.error(
+                path,
+                "a buffer cannot connect a subsystem to itself",
+                hint=self.other_agents_buffer(agent, peer, peer_buffer, direction),
+            )
             return None
         peer_model = self.raw[(peer_agent, peer)]
         others = peer_model.outputs if direction == "in" else peer_model.inputs
@@ -684,7 +688,12 @@ class Builder:
             self.error(
                 path,
                 f"'{shown}' has no {side} buffer '{peer_buffer}'",
-                hint=did_you_mean(peer_buffer, others),
+                hint=did_you_mean(peer_buffer, others)
+                or (
+                    None
+                    if across
+                    else self.other_agents_buffer(agent, peer, peer_buffer, direction)
+                ),
             )
             return None
         back = others[peer_buffer]
@@ -710,6 +719,14 @@ class Builder:
             peer_buffer,
         )
         return {f: self.field(f, fm, peer_path + ("fields", f)) for f, fm in back.fields.items()}
+
+    def other_agents_buffer(self, agent: str, peer: str, buf: str, direction: str) -> str | None:
+        """A hint for SUBSYSTEM.BUFFER that names, in its own agent, what only another
+        agent's subsystem of that name has: the qualified form."""
+        for (a, n), s in self.raw.items():
+            if a != agent and n == peer and buf in (s.outputs if direction == "in" else s.inputs):
+                return f"agent '{a}' has {peer}.{buf}: another agent's buffer is {a}.{peer}.{buf}"
+        return None
 
     def names_buffer(self, agent: str, text: str, direction: str) -> bool:
         """Whether a peer's own reference `text`, written in `agent`, names something that
