@@ -21,6 +21,10 @@ from pydantic import (
 
 IDENT = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Ident = Annotated[str, StringConstraints(pattern=IDENT)]
+PeriodName = Annotated[
+    str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)?$")
+]
+"""A subsystem or device named for its time step: NAME, or AGENT.SUBSYSTEM."""
 FieldKind = Literal["float", "int", "bool", "enum", "pose", "vector", "image"]
 
 MAX_PERIOD_MS = 3_600_000
@@ -191,9 +195,10 @@ class AssumptionModel(_Strict):
     value: float = Field(description="the figure (finite, |value| at most 1e9)")
     unit: str | None = None
     meaning: str | None = None
-    travel_per_step: list[str] = Field(
+    travel_per_step: list[PeriodName] = Field(
         default_factory=list,
-        description="subsystems whose per-step travel at this speed is derived",
+        description="subsystems (AGENT.SUBSYSTEM with several agents) or devices whose "
+        "per-step travel at this speed is derived",
     )
 
 
