@@ -27,6 +27,7 @@ from redcube.runtime.session import RunOptions, run_system
 from redcube.spec import ir
 from redcube.spec.load import check_doc
 from redcube.spec.source import parse_yaml
+from redcube.spec.templates import expanded
 
 OK_OUTCOMES = ("finished", "duration")
 """Run outcomes of a job that succeeded; `error` fails it; `interrupted` is not a result."""
@@ -44,7 +45,7 @@ def _system(job: Job) -> tuple[ir.System, float]:
         _systems.move_to_end(key)
         return _systems[key], 0.0
     start = time.perf_counter()
-    doc = apply(parse_yaml(job.spec_text, job.spec_file), job.spec_overrides)
+    doc = apply(expanded(parse_yaml(job.spec_text, job.spec_file)), job.spec_overrides)
     result = check_doc(doc, load_code=True)
     if not result.ok or result.system is None:
         raise SpecError(result.errors)

@@ -28,7 +28,7 @@ import copy
 import json
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import yaml
@@ -403,7 +403,7 @@ def apply(doc: LocatedDoc, overrides: Iterable[Override]) -> LocatedDoc:
                 problems.append(_refuse(o.option, f"cannot set {o.path}: {why}"))
     if problems:
         raise SpecError(problems)
-    return LocatedDoc(data, doc.file, doc.key_locations, doc.value_locations, doc.text)
+    return replace(doc, data=data)  # the same places, texts and instances
 
 
 def apply_data(data: Any, overrides: Iterable[Override], where: str) -> Any:

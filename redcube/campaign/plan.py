@@ -34,6 +34,7 @@ from redcube.runtime.session import RunOptions, plant_request
 from redcube.spec import ir
 from redcube.spec.load import CheckResult, check_doc
 from redcube.spec.source import LocatedDoc, load_yaml
+from redcube.spec.templates import expanded
 
 MAX_JOBS = 100_000
 """A campaign larger than this is refused: its reports alone would fill a folder badly."""
@@ -305,7 +306,7 @@ def make_plan(request: CampaignRequest) -> Plan:
 
 
 def _spec_doc(spec: Path) -> LocatedDoc:
-    doc = load_yaml(spec)
+    doc = expanded(load_yaml(spec))  # overrides name the paths of the instances' bodies
     if not isinstance(doc.data, dict):
         raise SpecError([Diagnostic(Location(str(spec), 1, 1), "a spec is a mapping of keys")])
     return doc

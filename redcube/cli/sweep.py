@@ -33,6 +33,7 @@ from redcube.cli.common import (
 )
 from redcube.errors import SpecError
 from redcube.spec.source import load_yaml
+from redcube.spec.templates import expanded
 
 EXIT_FAILED_JOBS = 3
 EXIT_INTERRUPTED = 130
@@ -399,7 +400,7 @@ def paths_cmd(
     """List the override PATHs of SPEC's periods, initial memory, block and device
     parameters, each with its value now (any other key can be named too)."""
     try:
-        doc = load_yaml(spec)
+        doc = expanded(load_yaml(spec))
     except SpecError as exc:
         print_diagnostics(exc.diagnostics)
         raise typer.Exit(EXIT_INVALID) from None

@@ -917,3 +917,12 @@ def expand(doc: LocatedDoc) -> LocatedDoc:
                        texts={**doc.texts, **reader.texts},
                        instances=tuple(expander.instances),
                        warnings=tuple(d for d in reader.errors if d.severity == "warning"))
+
+
+def expanded(doc: LocatedDoc) -> LocatedDoc:
+    """`expand`, its diagnostics unfolded: for callers that change the expanded data before
+    checking it (campaign overrides name the paths of the expanded spec)."""
+    try:
+        return expand(doc)
+    except SpecError as exc:
+        raise SpecError(unfold(exc.diagnostics)) from None

@@ -412,3 +412,19 @@ def test_a_patch_that_removes_what_is_not_there_is_located() -> None:
     line = PATCHED.splitlines().index("            note: null") + 1
     assert f"<string>:{line}:13: error: the patch of instance 'two' removes 'nite'" in message
     assert "did you mean 'note'?" in message
+
+
+def test_a_campaign_overrides_the_values_of_an_instance_s_body() -> None:
+    from redcube.campaign.job import _system
+    from redcube.campaign.plan import CampaignRequest, make_plan
+
+    plan = make_plan(CampaignRequest(INSTANCES, grids=("a2.c.period_ms=80,120",)))
+    periods = sorted(s.subsystem("a2.c").period_ms for s in plan.systems.values())
+    assert periods == [80, 120]
+    assert all(s.instances and s.subsystem("a1.c").period_ms == 20
+               for s in plan.systems.values())
+    built = sorted(_system(job)[0].subsystem("a2.c").period_ms for job in plan.jobs)
+    assert built == [80, 120]  # a worker reads the spec's text and expands it the same way
+    with pytest.raises(SpecError) as info:
+        make_plan(CampaignRequest(INSTANCES, sets=("a2.c.period_ms=0",)))
+    assert "period_ms" in str(info.value.diagnostics[0].message)
