@@ -9,6 +9,7 @@ from spec_corpus import GOOD
 from typer.testing import CliRunner
 
 from redcube.cli.main import app
+from redcube.spec import ir
 from redcube.spec.check import inter_agent_buffers, linked_controls
 from redcube.spec.load import check_spec, load_spec
 
@@ -110,3 +111,31 @@ def test_a_proof_failure_names_the_subsystem_by_key(tmp_path: Path) -> None:
         "initial conditions of Idle and Answer in a2.c are not mutually exclusive: "
         "both hold when new(in_x) = true"
     ], messages
+
+
+def test_the_order_agents_are_listed_in_changes_no_fact(tmp_path: Path) -> None:
+    import yaml
+
+    data = yaml.safe_load(TWO.read_text())
+    data["agents"] = dict(reversed(list(data["agents"].items())))
+    swapped = tmp_path / "swapped.yaml"
+    swapped.write_text(yaml.safe_dump(data, sort_keys=False))
+    before, after = check_spec(TWO), check_spec(swapped)
+    assert before.ok and after.ok
+    assert before.system is not None and after.system is not None
+    assert [s.key for s in after.system.subsystems()] == ["a2.c", "a2.show", "a1.c", "a1.ticker"]
+
+    def facts(system: ir.System) -> list[str]:
+        """The facts, the steps of the time line as a set (it lists them in order)."""
+        out = []
+        for f in system.facts:
+            if f.startswith("time: "):
+                head, steps, devices = f.split("; ")
+                f = f"{head}; {sorted(steps.split(', '))}; {devices}"
+            out.append(f.replace("a2.c step / a1.c step = 2", "a1.c step / a2.c step = 1/2"))
+        return sorted(out)
+
+    assert facts(before.system) == facts(after.system)
+    assert {(s.key, b.name, b.peer_key) for s, b in inter_agent_buffers(before.system)} == {
+        (s.key, b.name, b.peer_key) for s, b in inter_agent_buffers(after.system)
+    }
