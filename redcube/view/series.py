@@ -383,7 +383,9 @@ def default_panels(header: dict[str, Any]) -> tuple[list[Panel], bool]:
             ]
         )
     reference = [
-        p for p in REFERENCE_PANELS if all(_problem(r, declared, header) is None for r in p.refs)
+        p
+        for p in _reference_panels(declared)
+        if all(_problem(r, declared, header) is None for r in p.refs)
     ]
     if reference:
         return reference, False
@@ -394,6 +396,20 @@ def default_panels(header: dict[str, Any]) -> tuple[list[Panel], bool]:
         if decl.get("kind") in PLOTTABLE
     ]
     return panels, True
+
+
+def _reference_panels(declared: dict[str, Any]) -> list[Panel]:
+    """REFERENCE_PANELS for every subsystem the reference agent's c1 could be: c1 itself,
+    or AGENT.c1 in a system of several agents (each agent's panels titled with its name)."""
+    keys = [k for k in sorted(declared) if k == "c1" or k.endswith(".c1")]
+    out = []
+    for key in keys:
+        agent = key[: -len(".c1")] if key != "c1" else ""
+        for panel in REFERENCE_PANELS:
+            refs = tuple(FieldRef(key, r.target, r.name, r.component) for r in panel.refs)
+            title = f"{agent}: {panel.title}" if agent and panel.title else panel.title
+            out.append(Panel(refs, title))
+    return out
 
 
 def read_fields(

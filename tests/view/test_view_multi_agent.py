@@ -118,3 +118,19 @@ def test_the_recording_puts_each_agents_subsystems_under_the_agent(tmp_path: Pat
         assert entity in data, sorted(data)
     states = [s for s in data["/behaviours/a1/c"]["values"]["StateChange:state"] if s]
     assert [s[0] for s in states][:4] == ["Hold", "Wait", "Take", "Hold"]
+
+
+def test_the_reference_panels_are_drawn_for_each_agent_running_the_reference_design() -> None:
+    from redcube.runtime.trace import trace_layout
+    from redcube.spec.load import load_spec
+    from redcube.view.series import default_panels
+
+    one = trace_layout(load_spec(SPECS / "agent_a1.yaml"))
+    panels, changing = default_panels(one)
+    assert not changing and [str(r) for p in panels for r in p.refs][0] == "c1.x_e.T_0E_c.z"
+    # the same layout as two agents' subsystems, as a system of agents a1 and a2 keys them
+    layout = {f"{a}.{k}": v for a in ("a1", "a2") for k, v in one["layout"].items()}
+    both, changing = default_panels({"layout": layout})
+    assert not changing and len(both) == 2 * len(panels)
+    assert [p.title for p in both[: len(panels)]] == [f"a1: {p.title}" for p in panels]
+    assert {r.sub for p in both for r in p.refs} == {"a1.c1", "a2.c1"}
