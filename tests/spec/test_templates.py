@@ -428,3 +428,13 @@ def test_a_campaign_overrides_the_values_of_an_instance_s_body() -> None:
     with pytest.raises(SpecError) as info:
         make_plan(CampaignRequest(INSTANCES, sets=("a2.c.period_ms=0",)))
     assert "period_ms" in str(info.value.diagnostics[0].message)
+
+
+def test_the_documented_limits_are_the_code_s() -> None:
+    text = (GOOD.parent.parent.parent / "docs" / "spec-reference.md").read_text()
+    assert f"| instances | {templates.MAX_INSTANCES} in a spec" in text
+    nodes = f"{templates.MAX_EXPANDED_NODES:,}".replace(",", " ")
+    assert f"| nodes once the instances are expanded | {nodes} |" in text
+    assert f"| {templates.MAX_INSTANCE_DEPTH} deep |" in text
+    assert f"| {templates.MAX_TEMPLATE_FILES} read for one spec" in text
+    assert f"| {templates.MAX_PARAMS} per template |" in text
