@@ -61,4 +61,8 @@ def diagram(
         raise fail(str(exc)) from None
     for path in written.paths:
         out.print(str(path), markup=False)
-    raise finish_export(result, spec, written.warnings, "the diagrams show")
+    warnings = list(written.warnings)
+    if view is View.system and len(result.system.agents) < 2:
+        warnings.append("the system view is drawn only for a system of several agents; this "
+                        "one has one (its structure view shows it: --view structure)")
+    raise finish_export(result, spec, warnings, "the diagrams show")

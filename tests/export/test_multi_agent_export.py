@@ -153,3 +153,11 @@ def test_the_system_view_shown_in_the_docs_is_what_diagram_writes() -> None:
     ring = load_spec(ROOT / "specs" / "examples" / "token_ring.yaml")
     view = next(d for d in diagrams(ring) if d.name == "system")
     assert shown.group(1) == render_text(view, "mermaid")
+
+
+def test_the_system_view_of_one_agent_is_a_warning_not_a_file(tmp_path: Path) -> None:
+    result = CliRunner().invoke(app, ["diagram", str(TRAFFIC), "-o", str(tmp_path),
+                                      "--view", "system"])
+    assert result.exit_code == 0, result.output
+    assert "warning: the system view is drawn only for a system of several agents" in result.output
+    assert list(tmp_path.iterdir()) == []
