@@ -281,3 +281,88 @@ def test_the_listing_order_of_agents_does_not_change_the_trace(case):
     for t, taker, got in taken:
         before = [token for t_s, sender, token in sent if sender == prev[taker] and t_s < t]
         assert before and got == before[-1]
+
+
+RELAY = """
+redcube: 1
+name: relay
+plant: {model: scripted, scenario: relay_scenario.yaml}
+devices:
+  S: {kind: real_receptor, period_ms: 10, outputs: {v: {type: int}}}
+  L: {kind: real_effector, period_ms: 10, inputs: {v: {type: int}}}
+agents:
+  a1:
+    subsystems:
+      r:
+        kind: virtual_receptor
+        period_ms: 10
+        inputs: {z: {from: S}}
+        outputs: {y: {to: c.x, fields: {v: {type: int}}}}
+        behaviours:
+          Pass: {initial: true, terminal: false, transitions: [{target: y, set: {v: z.v}}]}
+      c:
+        kind: control
+        period_ms: 20
+        inputs: {x: {from: r.y}}
+        outputs: {y: {to: a2.c.x, fields: {v: {type: int}}}}
+        behaviours:
+          Idle: {initial: not new(x), terminal: true}
+          Send:
+            initial: new(x)
+            terminal: true
+            transitions: [{target: y, set: {v: x.v}}]
+  a2:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 20
+        inputs: {x: {from: a1.c.y}}
+        outputs: {y: {to: e.x, fields: {v: {type: int}}}}
+        behaviours:
+          Idle: {initial: not new(x), terminal: true}
+          Send:
+            initial: new(x)
+            terminal: true
+            transitions: [{target: y, set: {v: x.v}}]
+      e:
+        kind: virtual_effector
+        period_ms: 10
+        inputs: {x: {from: c.y}}
+        outputs: {y: {to: L, fields: {v: {type: int}}}}
+        behaviours:
+          Idle: {initial: not new(x), terminal: true}
+          Drive:
+            initial: new(x)
+            terminal: true
+            transitions: [{target: y, set: {v: x.v}}]
+"""
+
+RELAY_SCENARIO = """
+seed: 0
+duration_s: 0.2
+devices:
+  S:
+    v:
+      initial: 0
+      steps:
+        - {t: 0.05, value: 7}
+"""
+
+
+def test_devices_of_different_agents_are_sensed_and_driven_by_key(tmp_path):
+    # S (a1's) is read by a1.r, relayed a1.c -> a2.c (between agents) -> a2.e, which drives
+    # a2's device L: each hop takes the reader's next step.
+    (tmp_path / "relay_scenario.yaml").write_text(RELAY_SCENARIO, encoding="utf-8")
+    path = write_spec(tmp_path, RELAY, "relay.yaml")
+    trace = tmp_path / "relay.jsonl"
+    result = run_system(load(path), RunOptions(trace=trace))
+    assert result.outcome.reason == "duration", result.outcome.message
+    records = [json.loads(line) for line in trace.read_text().splitlines()]
+    commands = [(r["t_ms"], r["values"]["v"]) for r in records if r["type"] == "actuate"]
+    # S reads 0, then 7 from 50 ms. a1.r passes what it senses every 10 ms; a1.c (20 ms)
+    # sends it on at its next step, a2.c (20 ms) at its next, a2.e (10 ms) drives L at its
+    # next: the first 0 reaches L at 50 ms (r 0, a1.c 20, a2.c 40, e 50), the first 7 at
+    # 90 ms (r 50, a1.c 60, a2.c 80, e 90); a2.c sends every 20 ms, so L is driven every 20.
+    assert commands == [(50, 0), (70, 0)] + [(t, 7) for t in range(90, 200, 20)]
+    assert {r["sub"] for r in steps_of(records)} == {"a1.c", "a1.r", "a2.c", "a2.e"}
+    assert set(result.report["final_memory"]) == {"a1.c", "a1.r", "a2.c", "a2.e"}
