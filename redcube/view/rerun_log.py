@@ -125,7 +125,7 @@ class RerunRecorder(Observer):
         self.rr = rr
         self.rec = rr.RecordingStream(f"redcube {self.system.name}", send_properties=False)
         self.rec.set_log_time_enabled(False)
-        self.rec.save(str(self.path), default_blueprint=self._blueprint())
+        self.rec.save(str(self.path), default_blueprint=self._blueprint(self._camera_bodies()))
         self.rec.set_time(TIMELINE, duration=0.0)
         self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         for sub in view.subsystems:
@@ -313,10 +313,20 @@ class RerunRecorder(Observer):
                 )
         rec.log(entity, *parts, static=static)
 
-    def _blueprint(self) -> Any:
+    def _camera_bodies(self) -> list[str]:
+        """The plant's bodies that are cameras (each gets its image view), in name order."""
+        if self.plant is None:
+            return []
+        bodies = self.plant.bodies()
+        return sorted(n for n, b in bodies.items() if b.intrinsics is not None and b.device)
+
+    def _blueprint(self, cameras: Sequence[str] = ()) -> Any:
         import rerun.blueprint as rrb
 
-        camera = [rrb.Spatial2DView(origin="world/camera/image", name="camera")]
+        camera = [
+            rrb.Spatial2DView(origin=f"world/{name}/image", name=name)
+            for name in (cameras or ["camera"])
+        ]
         return rrb.Blueprint(
             rrb.Horizontal(
                 rrb.Vertical(rrb.Spatial3DView(origin="world", name="cell"), *camera),
