@@ -593,7 +593,9 @@ class Builder:
                 )
                 return None
             if peer_agent not in self.model.agents:
-                hint = "this spec has one agent: a buffer of the same agent is SUBSYSTEM.BUFFER"
+                hint: str | None = (
+                    "this spec has one agent: a buffer of the same agent is SUBSYSTEM.BUFFER"
+                )
                 if self.multi:
                     others = ", ".join(a for a in self.model.agents if a != agent)
                     hint = did_you_mean(peer_agent, self.model.agents) or f"the agents: {others}"

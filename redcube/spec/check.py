@@ -455,9 +455,12 @@ def time_facts(system: ir.System) -> Iterator[str]:
                 continue
             ratio = Fraction(control.period_ms, s.period_ms)
             yield f"{control.key} step / {s.key} step = {_ratio_text(ratio)}"
-    for a, b in linked_controls(system):
-        ratio = Fraction(a.period_ms, b.period_ms)
-        yield f"{a.key} step / {b.key} step = {_ratio_text(ratio)} (agents linked by buffers)"
+    for first, second in linked_controls(system):
+        ratio = Fraction(first.period_ms, second.period_ms)
+        yield (
+            f"{first.key} step / {second.key} step = {_ratio_text(ratio)} "
+            "(agents linked by buffers)"
+        )
     for s in subs:
         for f in s.memory.values():
             if f.derived:
