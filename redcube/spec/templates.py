@@ -476,7 +476,7 @@ def conforms(kind: str, value: Any) -> str | None:
         try:
             pose_from_yaml(value)
         except (ValueError, TypeError) as exc:
-            return f"expected a pose, {exc}"
+            return f"not a pose: {exc}"
         return None
     if ok[kind]:
         return None

@@ -438,3 +438,46 @@ def test_the_documented_limits_are_the_code_s() -> None:
     assert f"| {templates.MAX_INSTANCE_DEPTH} deep |" in text
     assert f"| {templates.MAX_TEMPLATE_FILES} read for one spec" in text
     assert f"| {templates.MAX_PARAMS} per template |" in text
+
+
+_junk = st.one_of(
+    st.none(), st.booleans(), st.integers(-3, 3), st.floats(allow_nan=False),
+    st.sampled_from(["", "${peer}", "${nope}", "$${x}", "${", "c.x_ticks", "a1", "relay",
+                     "ticker", "identity", "${peer}.c.out_x"]),
+    st.lists(st.integers(0, 2), max_size=2), st.just({}),
+    st.just({"instance_of": "relay"}), st.just({"instance_of": "ticker", "with": {"to": 1}}),
+)
+
+
+def _mutate(data: Any, draw: Any) -> Any:
+    """Replace, remove or add one node somewhere in `data`."""
+    if not isinstance(data, (dict, list)) or not data or draw(st.integers(0, 5)) == 0:
+        return draw(_junk)
+    if isinstance(data, list):
+        i = draw(st.integers(0, len(data) - 1))
+        return [*data[:i], _mutate(data[i], draw), *data[i + 1:]]
+    keys = list(data)
+    key = draw(st.sampled_from(keys))
+    out = dict(data)
+    action = draw(st.integers(0, 4))
+    if action == 0:
+        del out[key]
+    elif action == 1:
+        out[draw(st.sampled_from(["with", "patch", "params", "devices", "x", "${peer}"]))] = (
+            draw(_junk))
+    else:
+        out[key] = _mutate(data[key], draw)
+    return out
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_a_mutated_spec_with_templates_gets_diagnostics_never_a_crash(data: Any) -> None:
+    base = parse_yaml(INSTANCES.read_text(), str(INSTANCES)).data
+    mutated = base
+    for _ in range(data.draw(st.integers(1, 3))):
+        mutated = _mutate(mutated, data.draw)
+    doc = parse_yaml(json.dumps(mutated), str(INSTANCES))
+    result = check_doc(doc)  # raises nothing; every problem is a located diagnostic
+    assert all(type(d.location) is not InstanceLocation for d in result.diagnostics)
+    assert all(d.location.line >= 1 for d in result.errors)
