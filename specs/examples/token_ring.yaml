@@ -99,3 +99,12 @@ agents:
             transitions:
               - target: memory
                 set: {has: {value: true}, token: x_t.token}
+
+# `redcube check` proves these for every run; a property names a subsystem with its agent.
+properties:
+  one_holder:
+    never: a1.c.has and a2.c.has
+    meaning: the token is held by one agent at a time
+  nothing_pending_while_holding:
+    never: (a1.c.has and new(a1.c.x_t)) or (a2.c.has and new(a2.c.x_t))
+    meaning: no second token arrives while an agent holds one

@@ -86,3 +86,25 @@ def test_a_bad_name_in_a_system_of_agents(ring, text: str, message: str, hint) -
     assert message in info.value.message
     if hint is not None:
         assert hint in (info.value.hint or "")
+
+
+def test_the_examples_own_properties_hold() -> None:
+    result = CliRunner().invoke(app, ["check", str(RING)])
+    assert result.exit_code == 0, result.output
+    assert "one_holder: never a1.c.has and a2.c.has: holds for every run" in result.output
+    assert result.output.count("holds for every run") == 2
+
+
+def test_a_property_naming_a_subsystem_without_its_agent_is_located(tmp_path: Path) -> None:
+    spec = tmp_path / "ring.yaml"
+    spec.write_text(
+        RING.read_text(encoding="utf-8").replace(
+            "never: a1.c.has and a2.c.has", "never: a1.c.has and c.has"
+        ),
+        encoding="utf-8",
+    )
+    result = CliRunner().invoke(app, ["check", str(spec)])
+    assert result.exit_code == 1
+    assert "subsystem 'c' must be named with its agent" in result.output
+    assert "write a1.c.has or a2.c.has" in result.output
+    assert f"{spec}:" in result.output and "Traceback" not in result.output
