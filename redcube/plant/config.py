@@ -176,6 +176,10 @@ SHOULDER_REACH_M = 0.20
 link's cylinder, 0.06 m in radius, ends 0.136 m from the axis): nothing else stands there."""
 MIN_ARM_SPACING_M = 2 * SHOULDER_REACH_M
 """Two arms' bases closer than this (horizontally) overlap where their shoulders turn."""
+CONTAINER_CLEARANCE_M = 0.15
+"""How close (horizontally) a container's outer wall may come to an arm's base axis: the
+shoulder link sweeps 0.136 m round the axis between 0.03 and 0.15 m above the floor, where
+the walls are (the default container's nearest wall is 0.19 m from the arm's axis)."""
 
 
 class PhysicsConfig(_Strict):
@@ -236,10 +240,22 @@ class CellConfig(_Strict):
 
 def placement_problems(cfg: CellConfig) -> list[tuple[tuple[str, ...], str]]:
     """(where in the cell's parameters, what is wrong) for every arm whose base stands
-    closer than MIN_ARM_SPACING_M to an earlier arm's (horizontal distance)."""
+    closer than MIN_ARM_SPACING_M to an earlier arm's, or (in a cell of `arms`) closer than
+    CONTAINER_CLEARANCE_M to a container's outer wall (horizontal distances)."""
     out: list[tuple[tuple[str, ...], str]] = []
     arms = list(cfg.arm_layout().items())
     for i, (name, (arm, _)) in enumerate(arms):
+        for owner, (_, box) in arms if cfg.arms is not None else ():
+            gap = _to_box(arm.base.xyz, box)
+            if gap < CONTAINER_CLEARANCE_M:
+                out.append(
+                    (
+                        ("arms", name, "base"),
+                        f"arm {name}'s base stands {gap:.3f} m from arm {owner}'s container "
+                        f"(its outer wall): at least {CONTAINER_CLEARANCE_M:.2f} m, where the "
+                        "arm's shoulder turns",
+                    )
+                )
         for other, (earlier, _) in arms[:i]:
             gap = math.dist(arm.base.xyz[:2], earlier.base.xyz[:2])
             if gap < MIN_ARM_SPACING_M:
@@ -266,18 +282,21 @@ def device_names(data: Any) -> tuple[list[str], list[str]]:
     )
 
 
-def layout_problems(data: Mapping[str, Any]) -> list[tuple[tuple[str, ...], str, bool]]:
-    """(where, what is wrong, whether a key is to blame) for cell parameters that name
+def layout_problems(data: Mapping[str, Any]) -> list[tuple[tuple[str, ...], str, bool, str]]:
+    """(where, what is wrong, whether a key is to blame, a hint) for cell parameters that name
     their arms and cameras wrongly: `arms` with `arm` or `container`, `cameras` with
     `camera`, none named, a name that is not a device name, one name for two devices."""
-    out: list[tuple[tuple[str, ...], str, bool]] = []
+    out: list[tuple[tuple[str, ...], str, bool, str]] = []
     kinds = (("arms", ("arm", "container"), "arm"), ("cameras", ("camera",), "camera"))
     for many, one, what in kinds:
         entries = data.get(many)
         if entries is None:
             continue
         if isinstance(entries, Mapping) and not entries:
-            out.append(((many,), f"{many}: name at least one {what}", False))
+            first = "E1" if what == "arm" else "R1"
+            out.append(
+                ((many,), f"{many}: name at least one {what}", False, f"{many}: {{{first}: {{}}}}")
+            )
         for key in one:
             if key in data:
                 out.append(
@@ -286,6 +305,7 @@ def layout_problems(data: Mapping[str, Any]) -> list[tuple[tuple[str, ...], str,
                         f"give either '{many}' or '{key}': with '{many}' each {what} has its "
                         f"own settings{' and container' if what == 'arm' else ''}",
                         True,
+                        f"move these settings into each entry of '{many}'",
                     )
                 )
         if isinstance(entries, Mapping):
@@ -294,11 +314,27 @@ def layout_problems(data: Mapping[str, Any]) -> list[tuple[tuple[str, ...], str,
                     out.append(
                         (
                             (many, str(name)),
-                            f"'{name}' is not a device name (a letter, then letters, digits, _)",
+                            f"'{name}' is not a device name",
                             True,
+                            "a device name is a letter, then letters, digits or _ (e.g. E2)",
                         )
                     )
     arms, cameras = device_names(data)
     for name in sorted(set(arms) & set(cameras)):
-        out.append((("cameras", name), f"'{name}' names both an arm and a camera", True))
+        out.append(
+            (
+                ("cameras", name),
+                f"'{name}' names both an arm and a camera",
+                True,
+                "every device has its own name",
+            )
+        )
     return out
+
+
+def _to_box(xyz: Vec3, box: ContainerConfig) -> float:
+    """Horizontal distance from a point to a container's outer walls (0 inside)."""
+    local = box.pose.rotation().T @ (np.array(xyz, dtype=float) - np.array(box.pose.xyz))
+    hx = box.inner_size[0] / 2 + box.wall_thickness
+    hy = box.inner_size[1] / 2 + box.wall_thickness
+    return math.hypot(max(abs(local[0]) - hx, 0.0), max(abs(local[1]) - hy, 0.0))

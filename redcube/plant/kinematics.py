@@ -28,15 +28,17 @@ class ArmModel:
     base: pin.SE3
 
     @classmethod
-    def from_config(cls, config: CellConfig | None = None) -> ArmModel:
-        """Build the model from the cell's URDF, base pose and joint names."""
+    def from_config(cls, config: CellConfig | None = None, arm: str | None = None) -> ArmModel:
+        """Build the model from the cell's URDF, base pose and joint names (of the arm
+        named, default the first)."""
         config = config or CellConfig()
-        model = pin.buildModelFromUrdf(config.urdf_path)
-        index = [model.idx_qs[model.getJointId(n)] for n in config.arm.joint_names]
-        fingers = [model.idx_qs[model.getJointId(n)] for n in config.arm.finger_joint_names]
-        base = pin.SE3(config.arm.base.rotation(), np.array(config.arm.base.xyz))
-        return cls(model, model.createData(), model.getFrameId(config.tcp_frame), index, fingers,
-                   base)
+        layout = config.arm_layout()
+        cfg = layout[arm if arm is not None else next(iter(layout))][0]
+        model = pin.buildModelFromUrdf(cfg.urdf_path)
+        index = [model.idx_qs[model.getJointId(n)] for n in cfg.joint_names]
+        fingers = [model.idx_qs[model.getJointId(n)] for n in cfg.finger_joint_names]
+        base = pin.SE3(cfg.base.rotation(), np.array(cfg.base.xyz))
+        return cls(model, model.createData(), model.getFrameId(cfg.tcp_frame), index, fingers, base)
 
     def full_q(self, q: np.ndarray, opening: float = 0.0) -> np.ndarray:
         """Pinocchio's configuration vector for six arm joints and a gripper opening."""

@@ -96,6 +96,7 @@ class ArmCollisions:
         self.client = client
         self.names = {arm.body: name for name, arm in arms.items()}
         self.order = {name: i for i, name in enumerate(arms)}
+        self.links = {name: _link_names(client, arm.body) for name, arm in arms.items()}
         self.count = 0
         self.ticks = 0
         self.spells: list[_Spell] = []
@@ -124,7 +125,8 @@ class ArmCollisions:
             spell.links |= links
 
     def summary(self) -> dict[str, Any]:
-        """Collisions counted, ticks in contact, and the first KEEP collisions."""
+        """Collisions counted, ticks in contact, and the first KEEP collisions (the arms,
+        when it began, how long it lasted, which links of each touched)."""
         return {
             "count": self.count,
             "contact_ms": self.ticks,
@@ -133,11 +135,21 @@ class ArmCollisions:
                     "arms": list(s.arms),
                     "t_s": s.start_s,
                     "ms": s.ticks,
-                    "links": sorted([list(pair) for pair in s.links]),
+                    "links": sorted(
+                        [self.links[s.arms[0]][a], self.links[s.arms[1]][b]] for a, b in s.links
+                    ),
                 }
                 for s in self.spells
             ],
         }
+
+
+def _link_names(client: int, body: int) -> dict[int, str]:
+    """A body's link names by PyBullet link index (-1: the base link)."""
+    out = {-1: p.getBodyInfo(body, physicsClientId=client)[0].decode()}
+    for j in range(p.getNumJoints(body, physicsClientId=client)):
+        out[j] = p.getJointInfo(body, j, physicsClientId=client)[12].decode()
+    return out
 
 
 class Scorer:

@@ -327,8 +327,8 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
     from redcube.plant.config import CellConfig, layout_problems, placement_problems
 
     problems: list[Problem | Diagnostic] = []
-    for loc, message, key in layout_problems(request.params):
-        problems.append(Problem(("plant", "params", *loc), message, key=key))
+    for loc, message, key, hint in layout_problems(request.params):
+        problems.append(Problem(("plant", "params", *loc), message, hint, key=key))
     if problems:
         return None, problems
     data = cell_params(request)
@@ -366,7 +366,7 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
             Problem(
                 ("plant", "params", *loc),
                 message,
-                hint="move the arm's base further along the belt",
+                hint="move the arm's base further from the other arm or the container",
             )
         )
     return (None if problems else config), problems

@@ -36,13 +36,16 @@ class Servo:
     max_speed: float = 1.0
     max_accel: float = 4.0
     max_rot_speed: float = 3.0
+    device: str | None = None
+    """The arm it drives (default: the cell's first)."""
 
     def __post_init__(self) -> None:
-        self.arm = ArmModel.from_config(self.cell.config)
-        self.gear = np.array(self.cell.config.arm.gear_ratios)
-        self.q = self.cell.read_effector()["m_c"] / self.gear
+        self.arm = ArmModel.from_config(self.cell.config, self.device)
+        arm = self.cell.arm if self.device is None else self.cell.arms[self.device]
+        self.gear = np.array(arm.cfg.gear_ratios)
+        self.q = self.cell.read_effector(self.device)["m_c"] / self.gear
         self.speed = 0.0
-        self.opening = self.cell.read_effector()["w_c"]
+        self.opening = self.cell.read_effector(self.device)["w_c"]
 
     def tcp(self) -> pin.SE3:
         """The TCP pose the commanded joints give (what the servo believes)."""
@@ -69,7 +72,7 @@ class Servo:
         jac = self.arm.tcp_jacobian(self.q)
         dq = np.linalg.solve(jac.T @ jac + 1e-6 * np.eye(6), jac.T @ twist)
         self.q = self.q + dq
-        self.cell.apply_effector(dq * self.gear, self.opening)
+        self.cell.apply_effector(dq * self.gear, self.opening, self.device)
         self.cell.step()
         return dist
 
@@ -81,9 +84,15 @@ class Servo:
             self.step_toward(target.translation, target.rotation, feed_now)
 
 
-def pick_and_place(cell: ConveyorCell, cube_id: int, log: Callable[[str], None] = print) -> dict:
-    """Pick a cube from the moving belt and drop it into the container; return figures."""
-    servo = Servo(cell)
+def pick_and_place(
+    cell: ConveyorCell,
+    cube_id: int,
+    log: Callable[[str], None] = print,
+    device: str | None = None,
+) -> dict:
+    """Pick a cube from the moving belt and drop it into the container (of the arm named,
+    which stands where the default arm does); return figures."""
+    servo = Servo(cell, device=device)
     figures: dict[str, float] = {}
     while len(cell.cubes) <= cube_id:
         servo.hold(1)
@@ -96,18 +105,19 @@ def pick_and_place(cell: ConveyorCell, cube_id: int, log: Callable[[str], None] 
     servo.opening = size - 0.01
     for _ in range(400):
         servo.step_toward(cell.cube_pose(cube_id)[0], rot, belt_v)
-    figures["squeeze_opening_m"] = cell.read_effector()["w_c"]
+    figures["squeeze_opening_m"] = cell.read_effector(device)["w_c"]
     lift = servo.tcp().translation + np.array([0.0, 0.0, 0.15])
     _go(servo, lift, rot)
-    before = _in_tcp(cell, cube_id)
-    above_bin = np.array(cell.config.container.pose.xyz) + np.array([0.0, 0.0, 0.30])
+    before = _in_tcp(cell, cube_id, device)
+    box = cell.config.arm_layout()[device or next(iter(cell.arms))][1]
+    above_bin = np.array(box.pose.xyz) + np.array([0.0, 0.0, 0.30])
     start = cell.tick
     # Via a waypoint: the straight line to the bin passes too near the base axis.
     peak = _go(servo, np.array([0.30, 0.30, 0.30]), yaw_rotation(0.0))
     figures["peak_speed"] = max(peak, _go(servo, above_bin, yaw_rotation(0.0)))
     figures["transport_s"] = (cell.tick - start) * DT
-    figures["held_opening_m"] = cell.read_effector()["w_c"]
-    figures["slip_m"] = float(np.linalg.norm(_in_tcp(cell, cube_id) - before))
+    figures["held_opening_m"] = cell.read_effector(device)["w_c"]
+    figures["slip_m"] = float(np.linalg.norm(_in_tcp(cell, cube_id, device) - before))
     servo.opening = 0.085
     servo.hold(300)
     while cell.cubes[cube_id].outcome != "binned" and cell.tick < start + 5000:
@@ -129,10 +139,10 @@ def approach(servo: Servo, cube_id: int, offset: np.ndarray, rot: np.ndarray) ->
 def _go(servo: Servo, target: np.ndarray, rot: np.ndarray) -> float:
     """Move to a fixed pose; return the highest TCP speed measured on the way."""
     peak = 0.0
-    last = servo.cell.tcp_pose()[0]
+    last = servo.cell.tcp_pose(servo.device)[0]
     for _ in range(5000):
         left = servo.step_toward(target, rot, np.zeros(3))
-        now = servo.cell.tcp_pose()[0]
+        now = servo.cell.tcp_pose(servo.device)[0]
         peak = max(peak, float(np.linalg.norm(now - last)) / DT)
         last = now
         if left < 0.001:
@@ -140,9 +150,9 @@ def _go(servo: Servo, target: np.ndarray, rot: np.ndarray) -> float:
     return peak
 
 
-def _in_tcp(cell: ConveyorCell, cube_id: int) -> np.ndarray:
+def _in_tcp(cell: ConveyorCell, cube_id: int, device: str | None = None) -> np.ndarray:
     """The cube's centre in the TCP frame (ground truth)."""
-    tcp_pos, tcp_rot = cell.tcp_pose()
+    tcp_pos, tcp_rot = cell.tcp_pose(device)
     return tcp_rot.T @ (cell.cube_pose(cube_id)[0] - tcp_pos)
 
 

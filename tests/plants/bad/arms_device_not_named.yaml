@@ -1,0 +1,41 @@
+# expect: 20:3: error: plant 'conveyor_cell' has no device 'E2' | hint: its devices are: E1, E3, R1
+redcube: 1
+name: u
+plant:
+  model: conveyor_cell
+  params:
+    arms:
+      E1: {}
+      E3: {base: {xyz: [0.9, 0, 0]}, container: {pose: {xyz: [1.25, -0.15, 0]}}}
+devices:
+  E1:
+    kind: real_effector
+    period_ms: 1
+    inputs:
+      m_dp: {type: vector, size: 6, unit: rad}
+      w_e: {type: float, unit: m}
+    outputs:
+      m_c: {type: vector, size: 6, unit: rad}
+      w_c: {type: float, unit: m}
+  E2:
+    kind: real_effector
+    period_ms: 1
+    inputs:
+      m_dp: {type: vector, size: 6, unit: rad}
+      w_e: {type: float, unit: m}
+    outputs:
+      m_c: {type: vector, size: 6, unit: rad}
+      w_c: {type: float, unit: m}
+  R1:
+    kind: real_receptor
+    period_ms: 40
+    outputs:
+      image: {type: image, shape: [480, 640, 3]}
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 100
+        behaviours:
+          Run: {initial: true, terminal: false}
