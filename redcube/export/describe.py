@@ -35,6 +35,7 @@ from redcube.export.document import (
     strong,
     text,
 )
+from redcube.export.instances import instance_blocks
 from redcube.export.tables import (
     buffer_table,
     device_table,
@@ -72,6 +73,7 @@ def describe(system: ir.System, diagnostics: list[Diagnostic], *, source: str,
     blocks += _problems(diagnostics, source)
     blocks += _assumptions(system)
     blocks += _structure(system, figures)
+    blocks += instance_blocks(system)
     if len(system.agents) > 1:
         for i, agent in enumerate(system.agents.values(), start=1):
             blocks += _agent(agent, f"2.{i}", figures, system.facts)
