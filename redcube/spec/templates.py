@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 import re
 import typing
 from collections.abc import Mapping
@@ -400,8 +401,9 @@ class _Reader:
                                                  "files read")
                 return None
             self.files[path] = None
+            shown = Path(os.path.normpath(Path(doc.file).parent / text))  # as the user wrote it
             try:
-                other = load_yaml(path, what="template")
+                other = load_yaml(shown if shown.resolve() == path else path, what="template")
             except SpecError as exc:
                 self.errors += exc.diagnostics
                 return None

@@ -227,7 +227,7 @@ def test_a_template_from_another_file(tmp_path: Path) -> None:
     )
     result = check_spec(spec)
     (d,) = result.errors  # the body's mistake, in the file that defines it
-    assert d.location.file == str(tmp_path / "lib" / "counters.yaml")
+    assert Path(d.location.file) == tmp_path / "lib" / "counters.yaml"
     assert (d.location.line, d.location.col) == (11, LIB.splitlines()[10].index("n: x") + 1)
     assert f"in instance one ({spec}:6:3)" in d.message
     fixed = LIB.replace("set: {n: x}}]", "set: {}}]")
