@@ -174,12 +174,12 @@ class _Binder:
             return Var(node.col_offset, Ref("input", f"{head}.{parts[1]}", parts[2], vtype))
         owners = [k for k, s in self.subs.items() if k != s.name and s.name == parts[0]]
         if self.multi and owners:  # SUBSYSTEM.… without its agent
-            rest = ".".join(parts[1:])
+            after = ".".join(parts[1:])
             raise self.error(
                 f"'{text}': subsystem '{parts[0]}' must be named with its agent in a system "
                 "of several agents",
                 node,
-                hint="write " + " or ".join(f"{k}.{rest}" for k in owners),
+                hint="write " + " or ".join(f"{k}.{after}" for k in owners),
             )
         if text in self.subs:  # AGENT.SUBSYSTEM alone
             raise self.error(

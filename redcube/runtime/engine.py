@@ -127,7 +127,7 @@ class Interpreter:
         peer's input buffer, or None for a device). A buffer between agents is routed like
         one inside an agent: by the peer's key."""
         return {
-            (s.key, b.name): (b.peer if b.peer_buffer is None else b.peer_key, b.peer_buffer)
+            (s.key, b.name): (b.peer if b.peer_key is None else b.peer_key, b.peer_buffer)
             for s in subs
             for b in s.outputs.values()
         }
