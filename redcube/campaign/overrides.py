@@ -35,6 +35,7 @@ import yaml
 
 from redcube.errors import Diagnostic, Location, SpecError
 from redcube.spec.source import LocatedDoc, did_you_mean, parse_yaml
+from redcube.spec.templates import plain
 
 Path_ = tuple[str | int, ...]
 
@@ -433,7 +434,8 @@ def blame(
             continue
         for target in o.targets:
             for key in (False, True):
-                where.setdefault(doc.locate(target, key=key), []).append(o.option)
+                # plain: a message about an instance's body is located without the instance
+                where.setdefault(plain(doc.locate(target, key=key)), []).append(o.option)
     out = []
     for d in diagnostics:
         options = list(dict.fromkeys(where.get(d.location, [])))

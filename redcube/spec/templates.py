@@ -802,7 +802,7 @@ class _Expander:
 
     def whole(self, pname: str, where: Location, out: Path_, ctx: _Ctx) -> Any:
         value, vsrc, given = ctx.args[pname]
-        note = f"{pname} of instance {ctx.name}, put at {plain(where)}"
+        note = f"parameter {pname} of instance {ctx.name}, put at {plain(where)}"
         if not given:
             note = f"the default of {note}"
         return self.copy(copy.deepcopy(value), vsrc, (), out, note)

@@ -427,7 +427,9 @@ def test_a_campaign_overrides_the_values_of_an_instance_s_body() -> None:
     assert built == [80, 120]  # a worker reads the spec's text and expands it the same way
     with pytest.raises(SpecError) as info:
         make_plan(CampaignRequest(INSTANCES, sets=("a2.c.period_ms=0",)))
-    assert "period_ms" in str(info.value.diagnostics[0].message)
+    (d,) = info.value.diagnostics
+    assert "period_ms" in d.message and "(parameter period of instance a2, put at" in d.message
+    assert d.hint is not None and "the value here comes from --set" in d.hint
 
 
 def test_the_documented_limits_are_the_code_s() -> None:
