@@ -26,13 +26,17 @@ def _item(instance: ir.Instance) -> Inline:
             code(instance.template),
             text(f" (defined at line {instance.template_location.line} of "),
             code(instance.template_location.file.rsplit("/", 1)[-1]), text(")"))
-    if not instance.values:
-        return (*head, text("; it has no parameters."))
-    values: list = [text("; ")]
+    values: list = [text("; it has no parameters")] if not instance.values else [text("; ")]
     for n, (name, value, given) in enumerate(instance.values):
         if n:
             values.append(text(", "))
         values += [code(name), text(" = "), code(value)]
         if not given:
             values.append(text(" (default)"))
+    if instance.patched:
+        values.append(text("; its patch changes "))
+        for n, (path, how) in enumerate(instance.patched):
+            if n:
+                values.append(text(", "))
+            values += [code(path), text(f" ({how})")]
     return (*head, *values, text("."))

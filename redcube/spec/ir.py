@@ -223,7 +223,8 @@ class PropertySpec:
 class Instance:
     """An agent (or a subsystem, named AGENT.SUBSYSTEM) written as an instance of a template
     (`redcube.spec.templates`): each parameter with its value as one line of YAML flow
-    text, and whether the instance gave it (else it is the template's default)."""
+    text, and whether the instance gave it (else it is the template's default); and what
+    the instance's patch changed."""
 
     name: str
     kind: str  # "agent" | "subsystem"
@@ -231,6 +232,7 @@ class Instance:
     template_location: Location
     location: Location
     values: tuple[tuple[str, str, bool], ...]
+    patched: tuple[tuple[str, str], ...] = ()  # (dotted path in the body, added|replaced|removed)
 
 
 @dataclass(frozen=True)

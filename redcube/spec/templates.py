@@ -25,7 +25,7 @@ import os
 import re
 import typing
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal
 
@@ -649,6 +649,7 @@ class _Expander:
             via += f", {where.via}"
         ctx = _Ctx(name, template, via, args)
         self.current = where
+        number = len(self.instances)
         self.instances.append(ir.Instance(
             name, kind, tname, plain(template.where), plain(where),
             tuple((p, _flow(v), given) for p, (v, _, given) in args.items())))
@@ -670,16 +671,19 @@ class _Expander:
                 self.error(src.value(("patch",)), "patch: expected a mapping of what to change",
                            hint="patch: {subsystems: {c: {memory: {k: {init: 2}}}}}")
                 return None
-            body = self.merge(body, raw["patch"], src.at("patch"), (), out, name)
+            changes: list[tuple[str, str]] = []
+            body = self.merge(body, raw["patch"], src.at("patch"), (), out, name, changes)
+            self.instances[number] = replace(self.instances[number], patched=tuple(changes))
         return body
 
     def merge(self, base: dict[str, Any], patch: dict[str, Any], src: _Src, rel: Path_,
-              out: Path_, name: str) -> dict[str, Any]:
+              out: Path_, name: str, changes: list[tuple[str, str]]) -> dict[str, Any]:
         """The body with an instance's patch: a mapping merges key by key, any other value
-        replaces what the body has there, and null removes the key."""
+        replaces what the body has there, and null removes the key (each change listed)."""
         result = dict(base)
         for k, v in patch.items():
             path, here = out + (k,), rel + (k,)
+            dotted = ".".join(str(p) for p in here)
             if v is None:
                 if k not in result:
                     self.error(src.key(here), f"the patch of instance '{name}' removes '{k}', "
@@ -688,9 +692,11 @@ class _Expander:
                                f"{', '.join(map(str, result))}")
                     continue
                 del result[k]
+                changes.append((dotted, "removed"))
             elif isinstance(v, dict) and isinstance(result.get(k), dict):
-                result[k] = self.merge(result[k], v, src, here, path, name)
+                result[k] = self.merge(result[k], v, src, here, path, name, changes)
             else:
+                changes.append((dotted, "replaced" if k in result else "added"))
                 self.keys[path] = src.key(here)
                 result[k] = self.copy(copy.deepcopy(v), src, here, path, "")
         return result

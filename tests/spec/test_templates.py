@@ -273,6 +273,7 @@ def test_docs_list_the_instances_and_their_values(tmp_path: Path) -> None:
     assert "`a2`: an instance of the agent template `relay`" in text
     assert "`period` = `40`" in text
     assert "`start` = `0` (default)" in text
+    assert "; its patch changes `subsystems.c.meaning` (added)." in text
 
 
 # -- properties ----------------------------------------------------------------------------
@@ -338,6 +339,7 @@ def test_all_defaults_give_the_body_with_the_defaults_put_in(body: Any, defaults
     assert doc.data["agents"]["one"]["body"] == want
     again = _expanded(text)  # deterministic: the same data, the same places
     assert again.data == doc.data and again.value_locations == doc.value_locations
+    assert expand(doc) is doc  # idempotent: an expanded spec has nothing left to expand
     # every expanded path is located
     def paths(value: Any, at: tuple) -> list[tuple]:
         out = [at]
@@ -393,6 +395,13 @@ def test_a_patch_adds_replaces_and_removes(tmp_path: Path) -> None:
         "transitions": [{"target": "memory", "set": {"n": {"value": 1}}}],
     }
     assert "k" not in doc.data["agents"]["one"]["subsystems"]["c"]["memory"]
+    assert doc.instances[1].patched == (
+        ("subsystems.c.memory.k", "added"),
+        ("subsystems.c.memory.note", "removed"),
+        ("subsystems.c.behaviours.Count.initial", "replaced"),
+        ("subsystems.c.behaviours.Stop.initial", "replaced"),
+    )
+    assert doc.instances[0].patched == ()
     # a patched value is located where the instance writes it
     line = PATCHED.splitlines().index("            Stop: {initial: n >= k}") + 1
     where = doc.value_locations[("agents", "two", "subsystems", "c", "behaviours", "Stop",

@@ -108,3 +108,6 @@ agents:
     instance_of: relay
     meaning: the second relay, slower
     with: {peer: a1, lamp: L2, period: 40, start: 100}
+    patch:
+      subsystems:
+        c: {meaning: the slower relay's control}
