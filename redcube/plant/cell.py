@@ -252,7 +252,8 @@ class ConveyorCell:
         device = self._arm(arm)
         if self.profile is None:
             return device.read()
-        return self.profile.time("arm_read", device.read)
+        key = "arm_read" if len(self.arms) == 1 else f"arm_read {arm or next(iter(self.arms))}"
+        return self.profile.time(key, device.read)
 
     def read_camera(self, camera: str | None = None) -> np.ndarray | None:
         """Real receptor output of a camera (default: the first): the RGB frame rendered
@@ -262,7 +263,8 @@ class ConveyorCell:
         shape = (device.cfg.height, device.cfg.width, 3)
         if self.profile is None:
             return self.faults.frame(device.read, shape, device)
-        return self.profile.time("camera", lambda: self.faults.frame(device.read, shape, device))
+        key = "camera" if len(self.cameras) == 1 else f"camera {camera or next(iter(self.cameras))}"
+        return self.profile.time(key, lambda: self.faults.frame(device.read, shape, device))
 
     def camera_intrinsics(self, camera: str | None = None) -> np.ndarray:
         """A camera's 3x3 pinhole matrix K."""
@@ -373,7 +375,8 @@ class ConveyorCell:
 @dataclass
 class StepProfile:
     """Where a cell's time goes: seconds (by `clock`) of each phase of its steps (arm
-    command, spawning, physics, belt, scoring) and of its device reads (arm, camera)."""
+    command, spawning, physics, belt, scoring) and of its device reads (arm, camera; each
+    by name when the cell has several)."""
 
     clock: Callable[[], float] = time.perf_counter
     seconds: defaultdict[str, float] = field(default_factory=lambda: defaultdict(float))
