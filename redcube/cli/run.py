@@ -245,6 +245,15 @@ COMPUTE_NOTE = (
 )
 
 
+def fault_line(faults: dict) -> str:
+    """The faults the plant injected, per kind: how many, and when (s)."""
+    parts = []
+    for kind, entry in faults.items():
+        times = ", ".join(f"{e['t_s']:.1f}" for e in entry.get("events", []))
+        parts.append(f"{kind} {entry.get('injected', 0)}" + (f" (at {times} s)" if times else ""))
+    return "faults injected: " + "; ".join(parts)
+
+
 def print_summary(report: dict) -> None:
     """The end of a run: times and outcome, the plant's score, each subsystem's steps,
     compute times, overruns and behaviours."""
@@ -265,6 +274,9 @@ def print_summary(report: dict) -> None:
             f"of {plant['non_targets_spawned']}",
             markup=False,
         )
+    faults = plant.get("faults")
+    if faults:
+        out.print(fault_line(faults), markup=False)
     heads = (
         "subsystem",
         "period",

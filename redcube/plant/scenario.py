@@ -385,13 +385,13 @@ def fault_problems(scenario: Scenario) -> list[FaultProblem]:
         if duration is not None and duration[1] > run:
             out.append(((*at, "duration_s"), f"{name}: a duration of {duration[1]} s is longer "
                         f"than the run's spawn window ({run} s)",
-                        "make duration_s shorter than duration_s of the scenario"))
+                        "make it shorter than the scenario's duration_s"))
         if duration is not None and kind.rate_per_min is not None:
             share = kind.rate_per_min / 60.0 * (duration[0] + duration[1]) / 2
             if share > MAX_FAULTED_SHARE:
-                out.append(((*at, "rate_per_min"), f"{name}: {kind.rate_per_min} a minute of "
-                            f"{(duration[0] + duration[1]) / 2:g} s on average keeps the world "
-                            f"faulted {share:.0%} of the time (at most "
+                out.append(((*at, "rate_per_min"), f"{name}: {kind.rate_per_min:g} a minute, "
+                            f"{(duration[0] + duration[1]) / 2:g} s each on average, keep the "
+                            f"world faulted {share:.0%} of the time (at most "
                             f"{MAX_FAULTED_SHARE:.0%})",
                             "lower rate_per_min or duration_s"))
     return out

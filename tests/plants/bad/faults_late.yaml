@@ -1,0 +1,28 @@
+# expect: faults_late.scenario.yaml:2:24: error: cube_knock: time 70.0 s is after the spawn window (duration_s 60.0 s) | hint: faults happen while cubes are spawned: give times up to duration_s
+redcube: 1
+name: u
+plant: {model: conveyor_cell, scenario: faults_late.scenario.yaml}
+devices:
+  E1:
+    kind: real_effector
+    period_ms: 1
+    inputs:
+      m_dp: {type: vector, size: 6, unit: rad}
+      w_e: {type: float, unit: m}
+    outputs:
+      m_c: {type: vector, size: 6, unit: rad}
+      w_c: {type: float, unit: m}
+  R1:
+    kind: real_receptor
+    period_ms: 40
+    outputs:
+      image: {type: image, shape: [480, 640, 3]}
+    params: {width: 640, height: 480, fov_deg: 45}
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 100
+        behaviours:
+          Run: {initial: true, terminal: false}
