@@ -266,7 +266,9 @@ class _Run:
             "redcube": __version__,
             "plant": system.plant.model if system.plant else None,
             "base_step_ms": system.base_step_ms,
-            "subsystems": {s.key: s.period_ms for s in system.subsystems()},
+            "subsystems": {
+                s.key: s.period_ms for s in sorted(system.subsystems(), key=lambda s: s.key)
+            },
             **trace_layout(system),
         }
 

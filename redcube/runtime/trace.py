@@ -89,7 +89,8 @@ def trace_layout(system: ir.System) -> dict[str, Any]:
             },
         }
     initial = {
-        s.key: to_json({n: f.init for n, f in s.memory.items()}) for s in system.subsystems()
+        s.key: to_json({n: f.init for n, f in s.memory.items()})
+        for s in sorted(system.subsystems(), key=lambda s: s.key)
     }
     return {"layout": layout, "initial_memory": initial}
 

@@ -259,24 +259,35 @@ def systems(draw):
     return ring(agents), ring(reordered)
 
 
+def _run(folder: Path, text: str, name: str) -> tuple[list[dict], dict]:
+    """The trace's records (header without its spec path, steps without compute times) and
+    the report (without times) of a 0.3 s run of the spec `text`."""
+    spec, trace = write_spec(folder, text, f"{name}.yaml"), folder / f"{name}.jsonl"
+    result = run_system(load(spec), RunOptions(duration_s=0.3, trace=trace))
+    assert result.outcome.reason == "duration", result.outcome.message
+    records = [json.loads(line) for line in trace.read_text().splitlines()]
+    del records[0]["spec"]
+    report = {k: v for k, v in result.report.items() if "time" not in k and k != "spec"}
+    report["subsystems"] = {k: v["steps"] for k, v in report["subsystems"].items()}
+    return without_timing(records), report
+
+
 @SETTINGS
 @given(systems())
 def test_the_listing_order_of_agents_does_not_change_the_trace(case):
     text, reordered = case
     with tempfile.TemporaryDirectory() as tmp:
-        records, interp = run_trace(write_spec(Path(tmp), text), 300)
-        again, other = run_trace(write_spec(Path(tmp), reordered, "reordered.yaml"), 300)
-    strip = lambda rs: without_timing(r for r in rs if r["type"] != "header")  # noqa: E731
-    assert strip(records) == strip(again)
-    assert list(interp.runners) == list(other.runners) == sorted(interp.runners)
-    assert {k: dict(r.memory) for k, r in interp.runners.items()} == {
-        k: dict(r.memory) for k, r in other.runners.items()
-    }
+        records, report = _run(Path(tmp), text, "listed")
+        again, report_again = _run(Path(tmp), reordered, "reordered")
+    # Record for record, the header included (its subsystems in key order), as JSON text.
+    assert [json.dumps(r) for r in records] == [json.dumps(r) for r in again]
+    assert json.dumps(report) == json.dumps(report_again)
+    assert list(report["final_memory"]) == sorted(report["final_memory"])
     # Each Take takes the token its peer agent sent last before this tick (a write in the
     # same tick is not seen): what a step reads is the state before the tick.
-    prev = {
-        r.key: r.sub.inputs["x_t"].peer_key for r in interp.runners.values() if r.sub.name == "c"
-    }
+    layout = records[0]["layout"]
+    prev = {k: v["inputs"]["x_t"]["from"].rpartition(".")[0] for k, v in layout.items()
+            if "x_t" in v["inputs"]}  # fmt: skip
     sent, taken = hand_overs(records)
     for t, taker, got in taken:
         before = [token for t_s, sender, token in sent if sender == prev[taker] and t_s < t]
