@@ -82,7 +82,7 @@ devices:
       pose: &T_0_C {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}
 
 agents:
-  a1:
+  a1: &picker  # also the template `picker`, below
     meaning: the red-cube picking agent
     subsystems:
       c1:
@@ -531,3 +531,11 @@ properties:
   free_only_while_picking:
     never: c1 in Place and c1.STATUS == FREE
     meaning: c1 never carries on placing once the gripper is reported empty
+
+# The design above as a template, for a system that runs it more than once
+# (specs/two_arms.yaml): the agent a1 exactly (a YAML alias of it), without parameters. An
+# instance binds its own devices, and adds what it needs, with a patch.
+templates:
+  picker:
+    meaning: the red-cube picking agent a1 (its control subsystem, virtual effector and receptor)
+    agent: *picker

@@ -1,0 +1,98 @@
+"""Blocks of the coordination between two pickers on one belt (specs/two_arms.yaml).
+
+The upstream agent claims the cube it is going for: in every step of its Pick, its c1
+sends the downstream agent's c1 its track of that cube — where the cube was in the world
+frame W (the plant's frame), when, and the belt's velocity — and the time it sent it
+(`claim_in_world`). The downstream agent gives up a Pick of a cube that lies within a
+clearance along the belt of the claimed cube carried forward to now, while the claim is
+fresh (`yield_to_claim`): so it never goes for the upstream arm's cube, keeps its arm
+clear of the upstream arm, and takes every cube the upstream arm lets pass.
+
+Each agent works in its own frame 0, its arm's base frame; `T_W_0` (a block parameter)
+places that frame in the world, so that the two agents speak of one place the same way.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from redcube.agents.a1.receptor import camera_pose
+from redcube.blocks import transition_block
+
+
+def _along(belt_direction: Sequence[float]) -> np.ndarray:
+    along = np.asarray(belt_direction, dtype=float)
+    return along / np.linalg.norm(along)
+
+
+@transition_block(
+    reads={"p": "vector[3]", "v": "vector[3]", "t_p": "float", "t": "float"},
+    writes={"p_W": "vector[3]", "v_W": "vector[3]", "t_W": "float", "t_sent": "float"},
+    params=("T_W_0",),
+    latex=r"\left(p^{W}_{k}, v^{W}_{k}\right) = \left({}^{W}T_{0}\,\hat p_G,\ "
+    r"{}^{W}R_{0}\,\hat v_G\right)",
+)
+def claim_in_world(
+    p: np.ndarray, v: np.ndarray, t_p: float, t: float, T_W_0: Any = "identity"
+) -> dict[str, object]:
+    """The claim: the tracked cube's position `p` (frame 0, at time `t_p`) and the belt's
+    velocity `v`, in the world frame W, with the time `t` it is sent."""
+    X_W0: pin.SE3 = camera_pose(T_W_0)
+    return {
+        "p_W": X_W0.act(np.asarray(p, dtype=float)),
+        "v_W": X_W0.rotation @ np.asarray(v, dtype=float),
+        "t_W": float(t_p),
+        "t_sent": float(t),
+    }
+
+
+@transition_block(
+    reads={
+        "give_up": "bool",
+        "closing": "bool",
+        "n": "int",
+        "X_0G": "pose",
+        "t": "float",
+        "p_k": "vector[3]",
+        "v_k": "vector[3]",
+        "t_k": "float",
+        "t_sent": "float",
+    },
+    writes={"give_up_k": "bool", "closing_k": "bool", "n_k": "int"},
+    params=("T_W_0", "belt_direction", "clearance_m", "hold_s"),
+    latex=r"g' = g \vee \left(\neg c_{cl} \wedge t - t_s \le h \wedge "
+    r"\left|d^{T}\left({}^{W}T_{0}\,p_G - p_k - v_k (t - t_k)\right)\right| \le c\right)",
+)
+def yield_to_claim(
+    give_up: bool,
+    closing: bool,
+    n: int,
+    X_0G: pin.SE3,
+    t: float,
+    p_k: np.ndarray,
+    v_k: np.ndarray,
+    t_k: float,
+    t_sent: float,
+    T_W_0: Any = "identity",
+    belt_direction: Sequence[float] = (1.0, 0.0, 0.0),
+    clearance_m: float = 0.25,
+    hold_s: float = 1.0,
+) -> dict[str, object]:
+    """Give up the cube being picked (`X_0G`, its prediction now in frame 0) when it lies
+    within `clearance_m` along the belt of the other agent's claimed cube carried forward
+    to now, while the claim is fresh (sent at most `hold_s` ago), unless the fingers are
+    already closing on it. Giving up forgets the track (`n_k` 0) as Pick's own giving up
+    does."""
+    fresh = t - t_sent <= hold_s
+    if closing or give_up or not fresh:
+        return {"give_up_k": bool(give_up), "closing_k": bool(closing), "n_k": int(n)}
+    cube = camera_pose(T_W_0).act(np.asarray(X_0G.translation, dtype=float))
+    claimed = np.asarray(p_k, dtype=float) + np.asarray(v_k, dtype=float) * (t - t_k)
+    near = abs(float(_along(belt_direction) @ (cube - claimed))) <= clearance_m
+    if not near:
+        return {"give_up_k": False, "closing_k": bool(closing), "n_k": int(n)}
+    return {"give_up_k": True, "closing_k": False, "n_k": 0}
