@@ -1,0 +1,77 @@
+"""specs/two_arms.yaml: the reference design twice, coordinating through an inter-agent buffer."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import yaml
+from typer.testing import CliRunner
+
+from redcube.cli.main import app
+from redcube.spec.load import load_spec
+from tests.conftest import SPECS
+
+TWO = SPECS / "two_arms.yaml"
+
+
+def _pick(data: dict, agent: str = "a1") -> dict:
+    return data["agents"][agent]["subsystems"]["c1"]["behaviours"]["Pick"]
+
+
+def test_validate_proves_every_subsystem_and_prints_the_inter_agent_buffer() -> None:
+    result = CliRunner().invoke(app, ["validate", str(TWO)])
+    assert result.exit_code == 0, result.output
+    assert "valid: 2 agents, 6 subsystems" in result.output
+    assert "a1.c1.y_k -> a2.c1.x_k (p: vector[3] [m]" in result.output
+    for sub in ("a1.c1", "a2.c1", "a1.r1_1", "a2.e1_1"):
+        assert f"{sub}: initial conditions of" in result.output
+    assert "devices E1, E2, R1, R2 fit plant 'conveyor_cell'" in result.output
+
+
+def test_both_agents_are_the_reference_design_bound_to_their_own_devices() -> None:
+    system = load_spec(TWO)
+    reference = load_spec(SPECS / "agent_a1.yaml")
+    assert sorted(system.agents) == ["a1", "a2"]
+    for name, arm, camera in (("a1", "E1", "R1"), ("a2", "E2", "R2")):
+        agent = system.agents[name]
+        assert set(agent.subsystems) == set(reference.agents["a1"].subsystems)
+        assert agent.subsystems["e1_1"].inputs["x_E"].peer == arm
+        assert agent.subsystems["r1_1"].inputs["x_R"].peer == camera
+        for sub in ("e1_1", "r1_1"):
+            assert set(agent.subsystems[sub].behaviours) == set(
+                reference.agents["a1"].subsystems[sub].behaviours
+            )
+
+
+def test_the_patched_picks_are_the_reference_s_with_only_the_coordination_added() -> None:
+    """The patches give Pick its transitions again: they must stay agent_a1.yaml's."""
+    reference = _pick(yaml.safe_load((SPECS / "agent_a1.yaml").read_text()))["transitions"]
+    two = yaml.safe_load(TWO.read_text())
+    a1 = two["agents"]["a1"]["patch"]["subsystems"]["c1"]["behaviours"]["Pick"]["transitions"]
+    a2 = two["agents"]["a2"]["patch"]["subsystems"]["c1"]["behaviours"]["Pick"]["transitions"]
+    assert a1[:2] == reference and len(a1) == 3 and a1[2]["target"] == "y_k"
+    assert a2[0] == reference[0] and len(a2) == 2
+    memory = copy.deepcopy(a2[1])
+    added = memory["blocks"].pop(1)
+    assert added["call"] == "redcube.agents.a1.coordination:yield_to_claim"
+    renamed = {"give_up": "give_up_k", "closing": "closing_k", "track_n": "n_k"}
+    for key, value in renamed.items():
+        assert memory["set"][key] == value
+        memory["set"][key] = reference[1]["set"][key]
+    assert memory == reference[1]
+
+
+def test_a_short_two_arm_run_reports_both_arms(tmp_path) -> None:
+    report = tmp_path / "report.json"
+    result = CliRunner().invoke(
+        app, ["run", str(TWO), "--duration", "2.5", "--report", str(report), "--quiet"]
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(report.read_text())
+    assert {"a1.c1", "a1.e1_1", "a1.r1_1", "a2.c1", "a2.e1_1", "a2.r1_1"} <= set(data["subsystems"])
+    plant = data["plant"]
+    assert set(plant["arms"]) == {"E1", "E2"} and set(plant["cameras"]) == {"R1", "R2"}
+    assert plant["cameras"]["R2"]["render"] == "composited" and plant["cameras"]["R2"]["frames"] > 0
+    assert plant["arm_collisions"]["count"] == 0 and plant["taken_by_two_arms"] == 0
+    assert data["behaviours"]["a1.c1"]["selected"].get("Pick", 0) >= 1  # a1 saw a cube
