@@ -61,6 +61,12 @@ def test_a_cube_beyond_the_clearance_is_free() -> None:
     assert decide(0.61) == {"give_up_k": False, "closing_k": False, "n_k": 5}
 
 
+def test_a_claim_no_longer_sent_stays_where_it_was_last_sent() -> None:
+    # claimed at 0.30 at 9.5 s, last sent at 9.5 s (a1 then grasped it): still at 0.30
+    assert decide(0.54, t_sent=9.5)["give_up_k"]
+    assert not decide(0.56, t_sent=9.5)["give_up_k"]
+
+
 def test_a_stale_claim_holds_nothing_back() -> None:
     assert not decide(0.45, t_sent=8.9)["give_up_k"]  # sent 1.1 s ago
     assert decide(0.45, t_sent=9.0)["give_up_k"]  # 1.0 s ago: still held

@@ -83,15 +83,17 @@ def yield_to_claim(
     hold_s: float = 1.0,
 ) -> dict[str, object]:
     """Give up the cube being picked (`X_0G`, its prediction now in frame 0) when it lies
-    within `clearance_m` along the belt of the other agent's claimed cube carried forward
-    to now, while the claim is fresh (sent at most `hold_s` ago), unless the fingers are
-    already closing on it. Giving up forgets the track (`n_k` 0) as Pick's own giving up
-    does."""
+    within `clearance_m` along the belt of the other agent's claimed cube, while the claim
+    is fresh (sent at most `hold_s` ago), unless the fingers are already closing on it.
+    The claimed cube is carried forward at the belt's velocity up to the time the claim
+    was sent, not beyond: once the other agent stops claiming, it has grasped the cube and
+    lifts it where it was (or has given it up), so its arm is there for a while. Giving up
+    forgets the track (`n_k` 0) as Pick's own giving up does."""
     fresh = t - t_sent <= hold_s
     if closing or give_up or not fresh:
         return {"give_up_k": bool(give_up), "closing_k": bool(closing), "n_k": int(n)}
     cube = camera_pose(T_W_0).act(np.asarray(X_0G.translation, dtype=float))
-    claimed = np.asarray(p_k, dtype=float) + np.asarray(v_k, dtype=float) * (t - t_k)
+    claimed = np.asarray(p_k, dtype=float) + np.asarray(v_k, dtype=float) * (min(t, t_sent) - t_k)
     near = abs(float(_along(belt_direction) @ (cube - claimed))) <= clearance_m
     if not near:
         return {"give_up_k": False, "closing_k": bool(closing), "n_k": int(n)}
