@@ -75,3 +75,20 @@ def test_a_short_two_arm_run_reports_both_arms(tmp_path) -> None:
     assert plant["cameras"]["R2"]["render"] == "composited" and plant["cameras"]["R2"]["frames"] > 0
     assert plant["arm_collisions"]["count"] == 0 and plant["taken_by_two_arms"] == 0
     assert data["behaviours"]["a1.c1"]["selected"].get("Pick", 0) >= 1  # a1 saw a cube
+
+
+def test_the_diagram_and_the_description_show_both_agents_and_their_link(tmp_path) -> None:
+    drawn = CliRunner().invoke(
+        app, ["diagram", str(TWO), "--view", "system", "-f", "mermaid", "--out", str(tmp_path)]
+    )
+    assert drawn.exit_code == 0, drawn.output
+    system = (tmp_path / "system.mmd").read_text()
+    assert "agent a1" in system and "agent a2" in system
+    assert 'n_agent_a1 ==>|"c1.y_k → c1.x_k' in system and "n_dev_R2 --> n_agent_a2" in system
+    out = tmp_path / "two_arms.md"
+    described = CliRunner().invoke(app, ["docs", str(TWO), "-o", str(out)])
+    assert described.exit_code == 0, described.output
+    text = out.read_text()
+    assert "1 inter-agent buffer" in text
+    assert "`a2`: an instance of the agent template `picker`" in text
+    assert "`subsystems.c1.behaviours.Pick.transitions` (replaced)" in text
