@@ -257,7 +257,7 @@ class _Reader:
             return self.imported(name, raw, src, doc, chain) if ok else None
         kinds = [k for k in ("agent", "subsystem") if k in raw]
         if len(kinds) != 1:
-            self.error(src.key(kinds[1:2]) if len(kinds) > 1 else where,
+            self.error(src.key(tuple(kinds[1:2])) if len(kinds) > 1 else where,
                        f"template '{name}' has " + ("both 'agent' and 'subsystem'" if kinds
                                                     else "no body"),
                        hint="give exactly one of 'agent' and 'subsystem' (or 'file')")
@@ -695,11 +695,66 @@ class _Expander:
                 changes.append((dotted, "removed"))
             elif isinstance(v, dict) and isinstance(result.get(k), dict):
                 result[k] = self.merge(result[k], v, src, here, path, name, changes)
+            elif isinstance(v, dict) and isinstance(result.get(k), list):
+                result[k] = self.merge_list(result[k], v, src, here, path, name, changes)
             else:
                 changes.append((dotted, "replaced" if k in result else "added"))
                 self.keys[path] = src.key(here)
                 result[k] = self.copy(copy.deepcopy(v), src, here, path, "")
         return result
+
+    def merge_list(self, base: list[Any], patch: dict[str, Any], src: _Src, rel: Path_,
+                   out: Path_, name: str, changes: list[tuple[str, str]]) -> list[Any]:
+        """A list patched by a mapping: an item's index (as in the body) merges into, replaces
+        or (null) removes that item; `append` adds a list of items at the end."""
+        result: list[Any] = list(base)
+        removed: list[int] = []
+        for k, v in patch.items():
+            here = rel + (k,)
+            dotted = ".".join(str(p) for p in here)
+            if k == "append":
+                if not isinstance(v, list):
+                    self.error(src.value(here), "append: expected a list of items to add",
+                               hint="append: [ITEM, ...]")
+                continue
+            if not (k.isdigit() and int(k) < len(base)):
+                self.error(src.key(here), f"the patch of instance '{name}' names item '{k}' of "
+                           f"a list of {len(base)}",
+                           hint=f"name an item by its index, 0 to {len(base) - 1}, or add "
+                           "items with 'append'" if base else "add items with 'append'")
+                continue
+            i = int(k)
+            if v is None:
+                removed.append(i)
+                changes.append((dotted, "removed"))
+            elif isinstance(v, dict) and isinstance(base[i], dict):
+                result[i] = self.merge(base[i], v, src, here, out + (i,), name, changes)
+            else:
+                changes.append((dotted, "replaced"))
+                result[i] = self.copy(copy.deepcopy(v), src, here, out + (i,), "")
+        kept = [item for i, item in enumerate(result) if i not in removed]
+        # the kept items move up (in order): their places go with them
+        for new, old in enumerate(i for i in range(len(result)) if i not in removed):
+            if new != old:
+                self.move(result[old], out + (old,), out + (new,))
+        for n, item in enumerate(patch.get("append") or []):
+            here = rel + ("append", n)
+            changes.append((".".join(str(p) for p in here), "added"))
+            kept.append(self.copy(copy.deepcopy(item), src, here, out + (len(kept),), ""))
+        return kept
+
+    def move(self, value: Any, old: Path_, new: Path_) -> None:
+        """Give the places of `value` at `old` to `new` (an item that moved up in its list);
+        the cost is the item's size."""
+        for table in (self.keys, self.values):
+            if old in table:
+                table[new] = table.pop(old)
+        if isinstance(value, dict):
+            for k, v in value.items():
+                self.move(v, old + (k,), new + (k,))
+        elif isinstance(value, list):
+            for i, v in enumerate(value):
+                self.move(v, old + (i,), new + (i,))
 
     def arguments(self, name: str, raw: dict[str, Any], src: _Src, template: _Template
                   ) -> dict[str, tuple[Any, _Src, bool]] | None:

@@ -492,3 +492,64 @@ def test_a_mutated_spec_with_templates_gets_diagnostics_never_a_crash(data: Any)
     result = check_doc(doc)  # raises nothing; every problem is a located diagnostic
     assert all(type(d.location) is not InstanceLocation for d in result.diagnostics)
     assert all(d.location.line >= 1 for d in result.errors)
+
+
+LISTS = COUNTER.replace(
+    "    with: {sub: c, limit: 7, home: {xyz: [1, 2, 3], rpy: [0, 0, 0]}}\n",
+    """    with: {sub: c, limit: 7}
+    patch:
+      subsystems:
+        c:
+          memory:
+            m: {type: int, init: 0}
+          behaviours:
+            Count:
+              transitions:
+                0: {set: {n: {value: 2}}}
+                append:
+                  - target: memory
+                    set: {m: n}
+            Stop:
+              transitions:
+                append: [{target: memory, set: {m: {value: 0}}}]
+""",
+).replace(
+    "            Stop:\n              initial: n >= ${limit}\n              terminal: true\n",
+    "            Stop:\n              initial: n >= ${limit}\n              terminal: true\n"
+    "              transitions:\n"
+    "                - {target: memory, set: {n: {value: 9}}}\n"
+    "                - {target: memory, set: {n: {value: 8}}}\n",
+)
+
+
+def test_a_patch_merges_into_list_items_and_appends(tmp_path: Path) -> None:
+    doc = _expanded(LISTS)
+    behaviours = doc.data["agents"]["two"]["subsystems"]["c"]["behaviours"]
+    assert behaviours["Count"]["transitions"] == [
+        {"target": "memory", "set": {"n": {"value": 2}}},
+        {"target": "memory", "set": {"m": "n"}},
+    ]
+    assert [t["set"] for t in behaviours["Stop"]["transitions"]] == [
+        {"n": {"value": 9}}, {"n": {"value": 8}}, {"m": {"value": 0}}]
+    assert doc.instances[1].patched == (
+        ("subsystems.c.memory.m", "added"),
+        ("subsystems.c.behaviours.Count.transitions.0.set.n.value", "replaced"),
+        ("subsystems.c.behaviours.Count.transitions.append.0", "added"),
+        ("subsystems.c.behaviours.Stop.transitions.append.0", "added"),
+    )
+    # removing an item moves the next one up, with its places
+    removed = LISTS.replace("                append: [{target: memory, set: {m: {value: 0}}}]",
+                            "                0: null")
+    doc = _expanded(removed)
+    stop = doc.data["agents"]["two"]["subsystems"]["c"]["behaviours"]["Stop"]
+    assert stop["transitions"] == [{"target": "memory", "set": {"n": {"value": 8}}}]
+    line = removed.splitlines().index("                - {target: memory, set: {n: {value: 8}}}")
+    where = doc.value_locations[("agents", "two", "subsystems", "c", "behaviours", "Stop",
+                                 "transitions", 0, "set", "n", "value")]
+    assert where.line == line + 1
+    spec = tmp_path / "s.yaml"
+    spec.write_text(LISTS)
+    assert check_spec(spec).ok
+    (message,) = _refused(LISTS.replace("                0: {set: {n: {value: 2}}}",
+                                        "                5: {set: {n: {value: 2}}}"))
+    assert "names item '5' of a list of 1" in message and "index, 0 to 0" in message
