@@ -61,6 +61,7 @@ class Builder:
         YAML may fold a condition over several lines or quote it, but keeps its non-blank
         characters in order, so the place is found by counting those from the scalar's start.
         """
+        col, source = self.doc.as_written(path, col, source)  # before a template's values
         base = self.doc.locate(path)
         lines = LINE_BREAK.split(self.doc.text_of(base.file))
         if not 0 < base.line <= len(lines):

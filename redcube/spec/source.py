@@ -118,6 +118,11 @@ class LocatedDoc:
         """The text of `file`: this document's, or that of a file its templates come from."""
         return self.text if file == self.file else self.texts.get(file, "")
 
+    def as_written(self, path: Sequence[str | int], col: int, text: str) -> tuple[int, str]:
+        """Column `col` of the text at `path` as the file writes it: the same, unless a
+        template put values into it (`redcube.spec.templates.ExpandedDoc`)."""
+        return col, text
+
     def line_text(self, line: int) -> str:
         """The source line `line` (1-based), '' when out of range."""
         lines = self.text.splitlines()

@@ -24,7 +24,7 @@ import json
 import os
 import re
 import typing
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -194,6 +194,26 @@ class ExpandedDoc(LocatedDoc):
 
     instances: tuple[ir.Instance, ...] = ()
     warnings: tuple[Diagnostic, ...] = ()
+    written: Mapping[Path_, tuple[str, str, tuple[tuple[int, int, int, int], ...]]] = field(
+        default_factory=dict
+    )
+    """For a text that had values put in: (the text, as written, the spans replaced)."""
+
+    def as_written(self, path: Sequence[str | int], col: int, text: str) -> tuple[int, str]:
+        """Column `col` of the text at `path` in the text as the template writes it (a column
+        inside a value put in is the column of its `${`)."""
+        found = self.written.get(tuple(path))
+        if found is None or found[0] != text:
+            return col, text
+        _, original, spans = found
+        shift = 0
+        for start, end, o_start, o_end in spans:
+            if col < start:
+                break
+            if col < end:
+                return o_start, original
+            shift = o_end - end
+        return col + shift, original
 
 
 class _Reader:
@@ -531,6 +551,7 @@ class _Expander:
         self.instances: list[ir.Instance] = []
         self.devices: dict[str, Any] = {}
         self.current: Location | None = None  # the instance being expanded
+        self.written: dict[Path_, tuple[str, str, tuple[tuple[int, int, int, int], ...]]] = {}
 
     def error(self, where: Location, message: str, hint: str | None = None) -> None:
         self.errors.append(Diagnostic(where, message, hint=hint))
@@ -858,7 +879,7 @@ class _Expander:
             if whole is not None:
                 return self.whole(whole.group(1), where, out, ctx)
             if "$" in value:
-                return self.text(value, where, ctx)
+                return self.text(value, where, ctx, out)
         return value
 
     def whole(self, pname: str, where: Location, out: Path_, ctx: _Ctx) -> Any:
@@ -882,25 +903,39 @@ class _Expander:
                 self.copy(v, src, rel + (i,), out + (i,), note)
         return value
 
-    def text(self, value: str, where: Location, ctx: _Ctx) -> str | None:
-        def put(m: re.Match[str]) -> str:
+    def text(self, value: str, where: Location, ctx: _Ctx, out: Path_ | None = None
+             ) -> str | None:
+        """`value` with its parameters' text put in; for a value at `out`, what was replaced
+        where is kept, so a column in the result can be found in the text as written."""
+        parts: list[str] = []
+        spans: list[tuple[int, int, int, int]] = []  # (start, end) in the result, as written
+        at = size = 0
+        for m in _PLACE.finditer(value):
             if m.group(0) == "$${":
-                return "${"
-            arg = ctx.args[m.group(1)][0]
-            if isinstance(arg, bool):
-                return "true" if arg else "false"
-            if isinstance(arg, (str, int, float)):
-                return str(arg)
-            raise ValueError(m.group(1))
-
-        try:
-            return _PLACE.sub(put, value)
-        except ValueError as exc:
-            pname = str(exc)
-            self.error(self.at(where, ctx), f"${{{pname}}} is {_kind_words(ctx.args[pname][0])}:"
-                       " it can be a whole value, not part of a text",
-                       hint=f"write the value as just ${{{pname}}}")
-            return None
+                put = "${"
+            else:
+                arg = ctx.args[m.group(1)][0]
+                if isinstance(arg, bool):
+                    put = "true" if arg else "false"
+                elif isinstance(arg, (str, int, float)):
+                    put = str(arg)
+                else:
+                    pname = m.group(1)
+                    self.error(self.at(where, ctx), f"${{{pname}}} is {_kind_words(arg)}: it "
+                               "can be a whole value, not part of a text",
+                               hint=f"write the value as just ${{{pname}}}")
+                    return None
+            parts.append(value[at:m.start()])
+            size += m.start() - at
+            spans.append((size, size + len(put), m.start(), m.end()))
+            parts.append(put)
+            size += len(put)
+            at = m.end()
+        parts.append(value[at:])
+        result = "".join(parts)
+        if out is not None and spans:
+            self.written[out] = (result, value, tuple(spans))
+        return result
 
     def key_text(self, key: str, where: Location, ctx: _Ctx) -> str | None:
         if "$" not in key:
@@ -978,7 +1013,7 @@ def expand(doc: LocatedDoc) -> LocatedDoc:
         raise SpecError(reader.errors)
     return ExpandedDoc(out, doc.file, expander.keys, expander.values, doc.text,
                        texts={**doc.texts, **reader.texts},
-                       instances=tuple(expander.instances),
+                       instances=tuple(expander.instances), written=expander.written,
                        warnings=tuple(d for d in reader.errors if d.severity == "warning"))
 
 

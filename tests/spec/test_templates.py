@@ -553,3 +553,23 @@ def test_a_patch_merges_into_list_items_and_appends(tmp_path: Path) -> None:
     (message,) = _refused(LISTS.replace("                0: {set: {n: {value: 2}}}",
                                         "                5: {set: {n: {value: 2}}}"))
     assert "names item '5' of a list of 1" in message and "index, 0 to 0" in message
+
+
+def test_a_column_in_a_text_with_values_put_in_is_the_column_as_written(
+    tmp_path: Path,
+) -> None:
+    spec = tmp_path / "s.yaml"
+    spec.write_text(COUNTER.replace("initial: n < ${limit}", "initial: n < ${limit} and q"))
+    errors = [d for d in check_spec(spec).errors if "unknown name 'q'" in d.message]
+    line = "              initial: n < ${limit} and q"
+    assert errors and {d.location.col for d in errors} == {line.index("q") + 1}
+    # a mistake inside the value put in is at its ${
+    spec.write_text(COUNTER.replace("with: {sub: c}", "with: {sub: c, limit: x}").replace(
+        "limit: {default: 5,", "limit: {type: text, default: '5',").replace(
+        "limit: 7,", "limit: '7',"))
+    errors = [d for d in check_spec(spec).errors if "unknown name 'x'" in d.message]
+    stop = "              initial: n >= ${limit}"
+    assert {(d.location.line, d.location.col) for d in errors} == {
+        (COUNTER.splitlines().index(text) + 1, text.index("$") + 1)
+        for text in ("              initial: n < ${limit}", stop)
+    }
