@@ -115,11 +115,11 @@ class Vocabulary:
         if vtype.kind == "bool":
             return z3.is_true(v)
         if vtype.kind == "int":
-            return v.as_long()  # type: ignore[attr-defined]
+            return v.as_long()
         if vtype.kind == "float":
             if z3.is_algebraic_value(v):  # irrational: cannot come from these formulas
-                v = v.approx(20)  # type: ignore[attr-defined]
-            return Fraction(v.as_fraction())  # type: ignore[attr-defined]
+                v = v.approx(20)
+            return Fraction(v.as_fraction())
         _, consts = self.enum_sort(vtype.values)
         for name, c in consts.items():
             if z3.eq(c, v):
@@ -163,7 +163,7 @@ def encode(
             return a + b if n.op == "+" else a - b
         raise TypeError(f"not a bound predicate node: {n!r}")
 
-    return go(node)  # type: ignore[return-value]
+    return go(node)
 
 
 def _numbers(a: z3.ExprRef, b: z3.ExprRef) -> tuple[z3.ExprRef, z3.ExprRef]:

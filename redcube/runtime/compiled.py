@@ -173,8 +173,10 @@ class _Block:
     __slots__ = ("use", "fn", "args", "outputs", "where", "params")
 
     def __init__(self, use: ir.BlockUse, behaviour: str, sub: str) -> None:
+        if use.fn is None:  # a spec read without load_code names its blocks but holds none
+            raise ValueError(f"{sub}.{behaviour}: block '{use.id}' ({use.call}) is not loaded")
         self.use = use
-        self.fn = use.fn
+        self.fn: Callable[..., Mapping[str, Any]] = use.fn
         self.params = dict(use.params)
         self.args = [(port, getter(ref), ref) for port, ref in use.inputs.items()]
         self.outputs = list(use.outputs.items())

@@ -42,14 +42,17 @@ class StepTimes:
     """
 
     period_ms: int
-    ns: array
+    ns: array[int]
 
     def summary(self) -> dict[str, Any]:
         data = (
             np.frombuffer(self.ns, dtype=np.int64) if len(self.ns) else np.zeros(0, dtype=np.int64)
         )
         ms = data / 1e6
-        pct = (lambda q: round(float(np.percentile(ms, q)), 4)) if len(ms) else (lambda q: 0.0)
+
+        def pct(q: float) -> float:
+            return round(float(np.percentile(ms, q)), 4) if len(ms) else 0.0
+
         return {
             "period_ms": self.period_ms,
             "steps": int(len(ms)),
@@ -211,7 +214,7 @@ class Interpreter:
 
     def _commit(
         self, results: list[tuple[SubsystemRunner, StepResult, int]]
-    ) -> list[tuple[str, dict]]:
+    ) -> list[tuple[str, dict[str, Any]]]:
         for runner, result, _ in results:
             runner.commit(result)
         commands = []

@@ -16,9 +16,12 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from redcube.spec import ir
+
+if TYPE_CHECKING:
+    from redcube.runtime.compiled import SubsystemRunner
 
 
 @dataclass(frozen=True)
@@ -33,7 +36,7 @@ class Written:
 class RunView:
     """A read-only view of a run in progress, as it stands after the last tick's commit."""
 
-    def __init__(self, runners: Mapping[str, Any], base_step_ms: int) -> None:
+    def __init__(self, runners: Mapping[str, SubsystemRunner], base_step_ms: int) -> None:
         self._runners = runners
         self.base_step_ms = base_step_ms
         self.t_ms = -base_step_ms

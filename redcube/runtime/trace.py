@@ -184,7 +184,7 @@ class TraceSummary:
     header: dict[str, Any]
     end: dict[str, Any] | None
     timelines: dict[str, list[Span]] = field(default_factory=dict)
-    steps: Counter = field(default_factory=Counter)
+    steps: Counter[str] = field(default_factory=Counter)
     behaviours: dict[str, dict[str, BehaviourTotals]] = field(default_factory=dict)
     last_ms: int = 0
     """The time the trace covers: the end record's, or the end of the last step."""

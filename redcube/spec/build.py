@@ -11,7 +11,7 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from redcube.errors import LINE_BREAK, Diagnostic, Location
 from redcube.expr.bound import Ref, Scope, bind
@@ -23,7 +23,9 @@ from redcube.spec.model import (
     BlockModel,
     DeviceModel,
     FieldModel,
+    InputBufferModel,
     LiteralValue,
+    OutputBufferModel,
     SpecModel,
     SubsystemModel,
     TransitionModel,
@@ -448,10 +450,16 @@ class Builder:
             f: self.field(f, fm, path + ("memory", f), memory=True, agent=agent)
             for f, fm in s.memory.items()
         }
-        inputs = {b: self.buffer(agent, name, b, "in", path + ("inputs", b)) for b in s.inputs}
-        outputs = {b: self.buffer(agent, name, b, "out", path + ("outputs", b)) for b in s.outputs}
-        inputs = {k: v for k, v in inputs.items() if v is not None}
-        outputs = {k: v for k, v in outputs.items() if v is not None}
+        inputs = {
+            b: buf
+            for b in s.inputs
+            if (buf := self.buffer(agent, name, b, "in", path + ("inputs", b))) is not None
+        }
+        outputs = {
+            b: buf
+            for b in s.outputs
+            if (buf := self.buffer(agent, name, b, "out", path + ("outputs", b))) is not None
+        }
         for builtin in sorted(set(memory) & {"t", "steps"}):
             self.error(
                 path + ("memory", builtin),
@@ -506,8 +514,13 @@ class Builder:
     def buffer(self, agent: str, sub: str, name: str, direction: str, path: P) -> ir.Buffer | None:
         s = self.raw[(agent, sub)]
         key = self.key(agent, sub)
-        bm = s.inputs[name] if direction == "in" else s.outputs[name]
-        peer_text = bm.from_ if direction == "in" else bm.to
+        bm: InputBufferModel | OutputBufferModel
+        if direction == "in":
+            bm = s.inputs[name]
+            peer_text = bm.from_
+        else:
+            bm = s.outputs[name]
+            peer_text = bm.to
         peer_key = "from" if direction == "in" else "to"
         peer_fields = self.peer_fields(agent, sub, name, direction, peer_text, path + (peer_key,))
         if peer_fields is None:
@@ -632,7 +645,7 @@ class Builder:
 
     def peer_fields(
         self, agent: str, sub: str, name: str, direction: str, peer_text: str, path: P
-    ) -> dict[str, ir.Field] | str | None:
+    ) -> dict[str, ir.Field] | Literal["undeclared"] | None:
         """The peer's declared fields ('undeclared' when it has none); None after an error."""
         kind = self.raw[(agent, sub)].kind
         if "." not in peer_text:
@@ -653,7 +666,10 @@ class Builder:
             return None
         peer_model = self.raw[(peer_agent, peer)]
         others = peer_model.outputs if direction == "in" else peer_model.inputs
-        back_of = lambda b: b.to if direction == "in" else b.from_  # noqa: E731
+
+        def back_of(b: InputBufferModel | OutputBufferModel) -> str:
+            return b.to if isinstance(b, OutputBufferModel) else b.from_
+
         names_me = peer_buffer in others and back_of(others[peer_buffer]) == me
         if not across and kind != "control" and peer_model.kind != "control":
             reported_there = direction == "out" and names_me
@@ -875,7 +891,10 @@ class BehaviourBuilder:
                 transitions.append(tr)
         if initial is None or terminal_scope_ok is None or not self.ok:
             return None
-        text = lambda v: ("true" if v else "false") if isinstance(v, bool) else v  # noqa: E731
+
+        def text(v: str | bool) -> str:
+            return ("true" if v else "false") if isinstance(v, bool) else v
+
         return ir.Behaviour(
             self.name,
             initial,
@@ -921,7 +940,8 @@ class BehaviourBuilder:
             self.ok = False
             return None
         assigns = self.assigns(tm, fields, path)
-        if any(bl is None for bl in blocks) or assigns is None:
+        resolved = [bl for bl in blocks if bl is not None]
+        if len(resolved) < len(blocks) or assigns is None:
             self.ok = False
             return None
         when_text = (
@@ -931,10 +951,10 @@ class BehaviourBuilder:
         )
         return ir.Transition(
             tm.target,
-            tuple(blocks),
+            tuple(resolved),
             assigns,
             when,
-            when_text,  # type: ignore[arg-type]
+            when_text,
             tm.label,
             tm.extension,
             self.b.doc.locate(path),

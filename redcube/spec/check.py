@@ -19,6 +19,7 @@ import z3
 
 from redcube.errors import Diagnostic, Location
 from redcube.expr.bound import Ref, Var
+from redcube.expr.parse import Node
 from redcube.expr.proofs import (
     Atom,
     Budget,
@@ -131,7 +132,9 @@ def _constants_text(names: list[str], fixed: dict[str, Any]) -> str:
     return ", ".join(f"{n} = {value_text(fixed[n])}" for n in names)
 
 
-def _when(situation: str, nodes: list, prover: Prover, fixed: dict[str, Any], always: str) -> str:
+def _when(
+    situation: str, nodes: list[Node], prover: Prover, fixed: dict[str, Any], always: str
+) -> str:
     """'when SITUATION', with the constants the conditions read: 'when x = 1 (memory never
     written: high = 21)'; `always` when the situation names nothing."""
     consts = constants_read(nodes, prover.constants)
@@ -393,7 +396,7 @@ class _Step:
             return term
 
         def resolve_new(buffer: str) -> z3.BoolRef:
-            return self.copy(f"new({buffer})", ValueType("bool"))  # type: ignore[return-value]
+            return self.copy(f"new({buffer})", ValueType("bool"))
 
         return encode(node, self.prover.vocab, resolve, resolve_new)
 

@@ -91,10 +91,10 @@ def number_problem(text: str, is_int: bool) -> tuple[str, str | None] | None:
     if low in (".inf", ".nan"):
         return None
     try:
-        value = float(text.replace("_", ""))
+        number = float(text.replace("_", ""))
     except ValueError:
         return None
-    if value in (float("inf"), float("-inf")):
+    if number in (float("inf"), float("-inf")):
         return f"number {text} is out of range (at most about 1.8e308)", None
     return None
 
@@ -191,7 +191,12 @@ class _Builder:
         if node.tag not in _STANDARD_SCALARS:
             self._bad_tag(node)
             return None
-        exponent = node.tag == _STR and node.style is None and _FLOAT_12.match(node.value)
+        exponent = (
+            node.tag == _STR
+            and isinstance(node, yaml.ScalarNode)
+            and node.style is None
+            and _FLOAT_12.match(node.value)
+        )
         if exponent or node.tag in (_INT, _FLOAT):
             # Plain numbers, `1e5` (a float in YAML 1.2, a string to PyYAML's 1.1) and numbers
             # tagged explicitly (`!!int "…"`) alike: each must be what it looks like.
@@ -286,7 +291,9 @@ class _LimitedLoader(yaml.SafeLoader):
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
-                raise _TooDeep(self.peek_event().start_mark)
+                # types-PyYAML leaves Parser.peek_event unannotated
+                event = self.peek_event()  # type: ignore[no-untyped-call]
+                raise _TooDeep(event.start_mark)
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1

@@ -163,9 +163,9 @@ def _block_decl(node: ast.FunctionDef, kwargs: dict[str, Any], where: Path) -> B
         positional[len(positional) - len(args.defaults) :], args.defaults, strict=True
     ):
         defaults[arg.arg] = _default(default)
-    for arg, default in zip(args.kwonlyargs, args.kw_defaults, strict=True):
-        if default is not None:
-            defaults[arg.arg] = _default(default)
+    for arg, kw_default in zip(args.kwonlyargs, args.kw_defaults, strict=True):
+        if kw_default is not None:
+            defaults[arg.arg] = _default(kw_default)
     try:
         return BlockDecl(
             name=name,
