@@ -12,7 +12,7 @@ from redcube.cli.common import EXIT_INVALID, EXIT_OK, out, print_diagnostics
 from redcube.expr.proofs import DEFAULT_TIMEOUT_S, time_limit
 from redcube.spec.check import buffer_line, inter_agent_buffers
 from redcube.spec.load import check_spec
-from redcube.spec.templates import SourceSpecModel
+from redcube.spec.templates import source_schema
 
 
 def validate(
@@ -76,7 +76,7 @@ def _count(n: int, noun: str) -> str:
 
 def schema() -> None:
     """Print the JSON Schema of the spec format (for editor completion and checking)."""
-    data = SourceSpecModel.model_json_schema(by_alias=True)
+    data = source_schema()
     data["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     data["title"] = "redcube spec, version 1"
     out.print(json.dumps(data, indent=2), markup=False)

@@ -136,6 +136,58 @@ class SourceSpecModel(SpecModel):
     )
 
 
+_HAS_PLACE = {"type": "string", "pattern": r"\$\{[A-Za-z_][A-Za-z0-9_]*\}"}
+_SCHEMA_MAPS = ("properties", "patternProperties", "$defs")
+_SCHEMA_ONE = ("items", "additionalProperties", "not")
+_SCHEMA_LISTS = ("anyOf", "oneOf", "allOf", "prefixItems")
+
+
+def source_schema() -> dict[str, Any]:
+    """The JSON Schema of the spec as written: SpecModel's, with templates and instances.
+
+    A template's body is checked as the agent, subsystem or devices it stands for, except
+    that any value may be a text holding a `${PARAM}`, and a mapping's keys may too."""
+    schema = SourceSpecModel.model_json_schema(by_alias=True)
+    defs = schema["$defs"]
+    for name in list(defs):
+        defs[f"Templated{name}"] = _templated(defs[name])
+    body = defs["TemplateModel"]["properties"]
+    body["agent"]["anyOf"][0] = {"anyOf": [{"$ref": "#/$defs/TemplatedSourceAgentModel"},
+                                           {"$ref": "#/$defs/TemplatedInstanceModel"}]}
+    body["subsystem"]["anyOf"][0] = {"anyOf": [{"$ref": "#/$defs/TemplatedSubsystemModel"},
+                                               {"$ref": "#/$defs/TemplatedInstanceModel"}]}
+    body["devices"]["anyOf"][0] = {"type": "object", "additionalProperties": {
+        "$ref": "#/$defs/TemplatedDeviceModel"}}
+    return schema
+
+
+def _templated(node: Any) -> Any:
+    """A schema node that also takes a text with a `${PARAM}`, its references templated and
+    its key patterns dropped (a key may be `${NAME}`), recursively."""
+    if not isinstance(node, dict):
+        return node
+    out: dict[str, Any] = {}
+    for key, value in node.items():
+        if key in _SCHEMA_MAPS:
+            out[key] = {k: _templated(v) for k, v in value.items()}
+        elif key in _SCHEMA_ONE:
+            out[key] = _templated(value)
+        elif key in _SCHEMA_LISTS:
+            out[key] = [_templated(v) for v in value]
+        elif key == "$ref":
+            out[key] = value.replace("#/$defs/", "#/$defs/Templated")
+        else:
+            out[key] = value
+    patterns = out.pop("patternProperties", None)
+    if patterns and len(patterns) == 1 and "additionalProperties" not in out:
+        out["additionalProperties"] = next(iter(patterns.values()))
+    elif patterns:
+        out["patternProperties"] = patterns
+    if any(k in node for k in ("type", "$ref", "enum", "const", "anyOf")):
+        return {"anyOf": [out, _HAS_PLACE]}
+    return out
+
+
 # -- reading templates ---------------------------------------------------------------------
 
 

@@ -258,6 +258,18 @@ def test_the_schema_covers_templates_and_instances(tmp_path: Path) -> None:
     assert list(validator.iter_errors(good)) == []
     bad = parse_yaml(INSTANCES.read_text().replace("    with: {peer: a2,", "    wiht: {peer: a2,"))
     assert list(validator.iter_errors(bad.data))
+    # a template's body is checked as what it stands for, ${...} allowed anywhere
+    text = INSTANCES.read_text()
+    typo = text.replace("      period_ms: ${period}\n      memory:\n        ticks",
+                        "      perod_ms: ${period}\n      memory:\n        ticks")
+    assert typo != text and list(validator.iter_errors(parse_yaml(typo).data))
+    kind = text.replace("kind: virtual_receptor", "kind: virtual_receptr")
+    assert list(validator.iter_errors(parse_yaml(kind).data))
+    device = text.replace("        kind: real_effector\n", "        kind: real_efector\n")
+    assert device != text and list(validator.iter_errors(parse_yaml(device).data))
+    for spec in ("agent_a1.yaml", "two_arms.yaml"):
+        path = GOOD.parent.parent.parent / "specs" / spec
+        assert list(validator.iter_errors(parse_yaml(path.read_text()).data)) == []
     no_meaning = parse_yaml(INSTANCES.read_text().replace(
         "      start: {default: 0, type: int, meaning: the count it starts with}",
         "      start: {default: 0, type: int}"))
