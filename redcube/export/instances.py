@@ -15,7 +15,7 @@ def instance_blocks(system: ir.System) -> list[Block]:
         Heading(3, "", (text("Instances"),)),
         Paragraph((text("These parts are written once, as templates, and instantiated; each "
                         "instance's body is its template's with the values below put in "
-                        "(a default is the template's own value):"),)),
+                        "(a default is the template's own value) and its patch applied:"),)),
     ]
     out.append(Bullets(tuple(_item(i) for i in system.instances)))
     return out
