@@ -12,7 +12,7 @@
 # Coordination (an extension of the design, marked below), through one inter-agent buffer:
 # in every step of its Pick, a1's c1 claims the cube it goes for, sending a2's c1 its track
 # of it in W (position, time, the belt's velocity) and the time it sent it. a2's c1 gives
-# up a Pick of a cube within 0.25 m along the belt of a1's claimed cube (carried forward
+# up a Pick of a cube within 0.40 m along the belt of a1's claimed cube (carried forward
 # at the belt's speed until the claim was sent, then left where a1 grasped or left it),
 # while a1's last claim is at most 2 s old and a2's fingers are not yet closing: so a2
 # never goes for the cube a1 goes for, keeps its arm clear of a1's while a1 picks near a2's
@@ -202,7 +202,7 @@ agents:
                       in: {give_up: give_up, closing: closing_after, n: n_after, p_k: x_k.p, v_k: x_k.v,
                            t_k: x_k.t_p, t_sent: x_k.t_sent}
                       params: {T_W_0: {xyz: [0.9, 0.0, 0.0], rpy: [0, 0, 0]}, belt_direction: [1, 0, 0],
-                               clearance_m: 0.25, hold_s: 2.0}
+                               clearance_m: 0.40, hold_s: 2.0}
                     - *remember
                   set: {STATUS: STATUS, w_p: w_e, give_up: give_up_k, closing: closing_k, releasing: {value: false},
                         track_p: p_next, track_v: v_next, track_t: t_p_next, track_w: w_next, track_yaw: yaw_next,
