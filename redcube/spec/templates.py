@@ -41,6 +41,8 @@ MAX_INSTANCES = 256
 """Instances in one spec, agents and subsystems together (nested ones included)."""
 MAX_EXPANDED_NODES = 50_000
 """Nodes of the spec once its instances are expanded (the same bound as the file's own)."""
+MAX_EXPANDED_CHARS = 10_000_000
+"""Characters of the texts of the expanded instances (a long value put in many places)."""
 MAX_INSTANCE_DEPTH = 8
 """Instances inside template bodies nested deeper than this are refused."""
 MAX_TEMPLATE_FILES = 16
@@ -599,6 +601,7 @@ class _Expander:
         self.keys: dict[Path_, Location] = {}
         self.values: dict[Path_, Location] = {}
         self.nodes = 0
+        self.chars = 0
         self.count = 0
         self.instances: list[ir.Instance] = []
         self.devices: dict[str, Any] = {}
@@ -896,17 +899,23 @@ class _Expander:
             via = f"{via}, {where.via}"
         return InstanceLocation(where.file, where.line, where.col, via)
 
-    def grow(self) -> None:
-        self.nodes += 1
+    def grow(self, value: Any = None, *, nodes: int = 1, chars: int = 0) -> None:
+        """Count what the expansion makes: nodes, and the characters of its texts."""
+        self.nodes += nodes
+        self.chars += chars + (len(value) if isinstance(value, str) else 0)
+        where = self.current or Location(self.doc.file, 1, 1)
         if self.nodes > MAX_EXPANDED_NODES:
-            where = self.current or Location(self.doc.file, 1, 1)
             self.error(where, f"the instances expand to more than {MAX_EXPANDED_NODES} nodes",
                        hint="each instance copies its template's body; use fewer or smaller")
+            raise _TooBig
+        if self.chars > MAX_EXPANDED_CHARS:
+            self.error(where, f"the instances' texts expand to more than {MAX_EXPANDED_CHARS} "
+                       "characters", hint="a long value put in many places multiplies it")
             raise _TooBig
 
     def substitute(self, value: Any, src: _Src, rel: Path_, out: Path_, ctx: _Ctx) -> Any:
         where = src.value(rel)
-        self.grow()
+        self.grow(value if isinstance(value, str) and "$" not in value else None)
         self.values[out] = self.at(where, ctx)
         if isinstance(value, dict):
             result: dict[str, Any] = {}
@@ -944,7 +953,7 @@ class _Expander:
     def copy(self, value: Any, src: _Src, rel: Path_, out: Path_, note: str) -> Any:
         """Copy `value` to `out` with its places (and `note`, what brought it there)."""
         where = src.value(rel)
-        self.grow()
+        self.grow(value)
         self.values[out] = _noted(where, note)
         if isinstance(value, dict):
             for k, v in value.items():
@@ -979,12 +988,14 @@ class _Expander:
                     return None
             parts.append(value[at:m.start()])
             size += m.start() - at
+            self.grow(nodes=0, chars=len(put))  # before the text is made: it may be huge
             spans.append((size, size + len(put), m.start(), m.end()))
             parts.append(put)
             size += len(put)
             at = m.end()
         parts.append(value[at:])
         result = "".join(parts)
+        self.grow(nodes=0, chars=len(value))  # the text's own characters (about)
         if out is not None and spans:
             self.written[out] = (result, value, tuple(spans))
         return result

@@ -459,6 +459,8 @@ def test_the_documented_limits_are_the_code_s() -> None:
     nodes = f"{templates.MAX_EXPANDED_NODES:,}".replace(",", " ")
     assert f"| nodes once the instances are expanded | {nodes} |" in text
     assert f"| {templates.MAX_INSTANCE_DEPTH} deep |" in text
+    chars = f"{templates.MAX_EXPANDED_CHARS:,}".replace(",", " ")
+    assert f"| characters of the expanded instances' texts | {chars} |" in text
     assert f"| {templates.MAX_TEMPLATE_FILES} read for one spec" in text
     assert f"| {templates.MAX_PARAMS} per template |" in text
 
@@ -585,3 +587,16 @@ def test_a_column_in_a_text_with_values_put_in_is_the_column_as_written(
         (COUNTER.splitlines().index(text) + 1, text.index("$") + 1)
         for text in ("              initial: n < ${limit}", stop)
     }
+
+
+def test_a_long_value_put_in_many_places_is_refused_at_the_bound() -> None:
+    long = "x" * 200_000
+    places = ", ".join(f"k{i}: \"a ${{p}}\"" for i in range(60))  # 60 texts of 200 000 chars
+    text = (f"redcube: 1\nname: x\ntemplates:\n  t:\n    params: {{p: {{default: {long}, "
+            f"meaning: m}}}}\n    agent: {{meaning: m, subsystems: {{{places}}}}}\n"
+            "agents:\n" + "".join(f"  a{i}: {{instance_of: t}}\n" for i in range(2)))
+    (message,) = _refused(text)
+    assert f"texts expand to more than {templates.MAX_EXPANDED_CHARS} characters" in message
+    whole = text.replace("\"a ${p}\"", "\"${p}\"")  # the same as whole values, copied
+    (message,) = _refused(whole)
+    assert "characters" in message
