@@ -29,6 +29,9 @@ MAX_FILE_BYTES = 2 * 1024 * 1024
 MAX_NODES = 50_000
 """Nodes in the document, aliases expanded; more is refused (an alias bomb, or a file that would
 take PyYAML's pure-Python parser many seconds). The reference spec has about 900."""
+MAX_CHARS = 10_000_000
+"""Characters of the document's scalars, aliases expanded; more is refused (an alias of a
+long text repeated: 90 KB of YAML took 0.7 GB and 4 s to refuse)."""
 MAX_DEPTH = 100
 """Collections nested deeper than this are refused: PyYAML's scanner is quadratic in flow
 nesting and its composer recursive, so `[[[[…` would otherwise hang or exhaust the stack."""
@@ -303,6 +306,7 @@ def _refuse_expansion(root: yaml.Node, file: str) -> None:
     """Refuse an alias that contains itself, or a document whose aliases expand it beyond
     MAX_NODES, before building anything: shared nodes are sized once, so this is quick."""
     sizes: dict[int, int] = {}
+    lengths: dict[int, int] = {}  # the characters of the node's scalars, aliases expanded
     active: set[int] = set()
 
     def size(node: yaml.Node) -> int:
@@ -321,10 +325,15 @@ def _refuse_expansion(root: yaml.Node, file: str) -> None:
             )
         active.add(key)
         total = 1
+        children: list[yaml.Node] = []
         if isinstance(node, yaml.MappingNode):
-            total += sum(size(k) + size(v) for k, v in node.value)
+            children = [n for pair in node.value for n in pair]
         elif isinstance(node, yaml.SequenceNode):
-            total += sum(size(item) for item in node.value)
+            children = list(node.value)
+        total += sum(size(child) for child in children)
+        lengths[key] = sum(lengths[id(child)] for child in children) + (
+            len(node.value) if isinstance(node, yaml.ScalarNode) else 0
+        )
         active.discard(key)
         sizes[key] = total
         return total
@@ -340,6 +349,17 @@ def _refuse_expansion(root: yaml.Node, file: str) -> None:
                     Location(file, 1, 1),
                     f"document expands to {total} nodes, more than the limit of {MAX_NODES} "
                     "(alias bomb?)",
+                    hint="aliases may be used, but not to multiply the document",
+                )
+            ]
+        )
+    if lengths[id(root)] > MAX_CHARS:
+        raise SpecError(
+            [
+                Diagnostic(
+                    Location(file, 1, 1),
+                    f"document expands to {lengths[id(root)]} characters of text, more than "
+                    f"the limit of {MAX_CHARS} (an alias of a long text repeated?)",
                     hint="aliases may be used, but not to multiply the document",
                 )
             ]

@@ -454,7 +454,11 @@ def test_a_campaign_overrides_the_values_of_an_instance_s_body() -> None:
 
 
 def test_the_documented_limits_are_the_code_s() -> None:
+    from redcube.spec import source
+
     text = (GOOD.parent.parent.parent / "docs" / "spec-reference.md").read_text()
+    chars = f"{source.MAX_CHARS:,}".replace(",", " ")
+    assert f"| characters of text, aliases expanded | {chars} |" in text
     assert f"| instances | {templates.MAX_INSTANCES} in a spec" in text
     nodes = f"{templates.MAX_EXPANDED_NODES:,}".replace(",", " ")
     assert f"| nodes once the instances are expanded | {nodes} |" in text
