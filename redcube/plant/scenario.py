@@ -205,7 +205,9 @@ KNOCK_LIMIT_M = 0.2
 
 def _range_or_number(value: object) -> object:
     """A plain number `x` stands for the range `[x, x]`."""
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
+    if isinstance(value, (bool, str)):
+        raise ValueError(f"expected a number or a range [min, max], got {value!r}")
+    if isinstance(value, (int, float)):
         return (value, value)
     if isinstance(value, list):  # strict validation takes a tuple here, not a list
         return tuple(value)

@@ -16,7 +16,7 @@ cubes:
 faults:
   camera_blackout: {rate_per_min: 1, duration_s: [1.0, 2.0]}    # black frames
   frame_freeze: {rate_per_min: 2, duration_s: [0.3, 1.0]}       # the last frame again
-  gripper_slip: {rate_per_min: 1, after_s: [0.05, 0.15]}        # falls while being lifted
+  gripper_slip: {rate_per_min: 0.5, after_s: [0.05, 0.15]}      # falls while being lifted
   belt_stop: {rate_per_min: 1, duration_s: [2.0, 4.0]}          # speed 0, then on
   belt_jerk: {rate_per_min: 2, duration_s: [0.2, 0.5], speed_change_mps: [-0.04, 0.04]}
   cube_knock: {rate_per_min: 1, distance_m: [0.01, 0.04]}       # pushed sideways

@@ -154,3 +154,38 @@ def test_fault_streams_are_independent_of_each_other() -> None:
         for s in (one, two)
     ]
     assert stops[0] == stops[1] and len(stops[0]) >= 1
+
+
+@pytest.mark.parametrize(
+    ("text", "where", "message"),
+    [
+        ("faults:\n  belt_stop: {rate_per_min: .inf}\n", "2:29", "finite number"),
+        ("faults:\n  belt_stop: {rate_per_min: 61}\n", "2:29", "at most 60"),
+        ("faults:\n  belt_jerk: {at: [1], speed_change_mps: true}\n", "2:42", "a number or a range"),
+        ("faults:\n  cube_knock:\n    at: [1, -2]\n", "3:9", "-2.0 is outside"),
+        ("faults:\n  frame_freeze: {at: [1], duration_s: 0}\n", "2:39", "0.0 is outside"),
+        ("faults:\n  gripper_slip: {}\n", "2:17", "give either 'at'"),
+        ("duration_s: 5\nfaults:\n  camera_blackout: {at: [6]}\n", "3:26", "after the spawn"),
+        ("faults:\n  belt_stop: {rate_per_min: 10, duration_s: 4}\n", "2:29", "faulted 67%"),
+        ("faults:\n  knock: {rate_per_min: 1}\n", "2:3", "unknown key 'knock'"),
+    ],
+)
+def test_a_bad_faults_section_is_located(tmp_path, text: str, where: str, message: str) -> None:
+    from redcube.errors import SpecError
+    from redcube.plant import load_scenario
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(SpecError) as info:
+        load_scenario(path)
+    (diag,) = info.value.diagnostics
+    assert str(diag.location) == f"{path}:{where}", diag.render(with_excerpt=False)
+    assert message in diag.message, diag.message
+
+
+def test_a_cell_refuses_faults_that_cannot_be() -> None:
+    from redcube.plant import ConveyorCell
+
+    scenario = Scenario.model_validate({"duration_s": 5, "faults": {"belt_stop": {"at": [9]}}})
+    with pytest.raises(ValueError, match="after the spawn window"):
+        ConveyorCell(scenario=scenario)

@@ -24,7 +24,9 @@ def test_default_file_equals_the_model_defaults() -> None:
     assert load_scenario(SCENARIOS / "default.yaml") == Scenario()
 
 
-@pytest.mark.parametrize("name", ["default", "belt_fast", "belt_slow", "distractors", "short"])
+@pytest.mark.parametrize(
+    "name", ["default", "belt_fast", "belt_slow", "distractors", "short", "faults"]
+)
 def test_shipped_scenarios_load_and_run(make_cell, name: str) -> None:
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     assert any(c.target for c in scenario.cubes.colors)
@@ -40,6 +42,14 @@ def test_fast_and_slow_use_the_ends_of_the_ranges() -> None:
     assert (fast.belt.speed_mps.profile, fast.belt.speed_mps.value) == ("constant", 0.10)
     assert (slow.belt.speed_mps.profile, slow.belt.speed_mps.value) == ("constant", 0.05)
     assert fast.cubes.sizes_m == slow.cubes.sizes_m == [0.03, 0.06]
+
+
+def test_the_faults_scenario_names_every_kind_at_a_rate() -> None:
+    from redcube.plant.scenario import FAULT_KINDS
+
+    faults = load_scenario(SCENARIOS / "faults.yaml").faults
+    assert [name for name, _ in faults.kinds()] == list(FAULT_KINDS)
+    assert all(kind.rate_per_min is not None and kind.at is None for _, kind in faults.kinds())
 
 
 def test_distractors_add_reddish_non_targets() -> None:
