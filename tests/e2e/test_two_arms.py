@@ -51,10 +51,15 @@ def test_the_patched_picks_are_the_reference_s_with_only_the_coordination_added(
     a1 = two["agents"]["a1"]["patch"]["subsystems"]["c1"]["behaviours"]["Pick"]["transitions"]
     a2 = two["agents"]["a2"]["patch"]["subsystems"]["c1"]["behaviours"]["Pick"]["transitions"]
     assert a1[:2] == reference and len(a1) == 3 and a1[2]["target"] == "y_k"
-    assert a2[0] == reference[0] and len(a2) == 2
+    assert len(a2) == 2
+    motion = copy.deepcopy(a2[0])
+    assert motion.pop("when") == "not yielded" and motion.pop("extension")
+    added = motion["blocks"].pop()
+    assert added["call"] == "redcube.agents.a1.coordination:yield_to_claim"
+    assert motion == reference[0]
     memory = copy.deepcopy(a2[1])
     added = memory["blocks"].pop(1)
-    assert added["call"] == "redcube.agents.a1.coordination:yield_to_claim"
+    assert added["call"] == "redcube.agents.a1.coordination:give_up_yielded"
     renamed = {"give_up": "give_up_k", "closing": "closing_k", "track_n": "n_k"}
     for key, value in renamed.items():
         assert memory["set"][key] == value
