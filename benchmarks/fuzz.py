@@ -3,10 +3,11 @@
 
 Mutant i of seed S is drawn by `tests/fuzz/fuzz_strategies.py` from `random.Random("S:i")`
 (the same strategies the tests give Hypothesis) and judged by `tests/fuzz/fuzz_harness.py`
-in a worker process: `check_spec` (and every tenth spec through the CLI's validate, docs or
-diagram), `load_scenario` or `ScriptedPlant.check` must answer within 10 s with a valid
-result or located diagnostics, raise nothing else, run no code of the user's, start no
-process, write no file and read none outside the spec's folder. A worker that does not
+in a worker process: `check_spec` (and every tenth spec through the CLI's validate, docs,
+diagram or check), `load_scenario` (and the drawing of a valid scenario's faults) or
+`ScriptedPlant.check` must answer within 10 s with a valid result or located diagnostics,
+raise nothing else, run no code of the user's, start no process, write no file and read
+none outside the spec's folder. A worker that does not
 answer within a minute is killed (a hang) and replaced.
 
 It prints the number of mutants and their outcomes — valid, located diagnostics, failures —

@@ -1,10 +1,11 @@
 """Running a mutant and judging what redcube did with it.
 
 A mutant is written into a fresh workspace that holds what the shipped specs need beside
-them (the example blocks and plant, every scenario, a CSV file) and a few traps: `trap.py`,
-a block and plant module whose import writes a marker file and starts a process (and the
-copies of `room.py` and `thermostat_blocks.py` import it), a directory, a FIFO, a symlink
-out of the folder and one into a loop, each under a `.yaml` and a `.csv` name.
+them (the example blocks and plant, every scenario, a CSV file, a template file) and a few
+traps: `trap.py`, a block and plant module whose import writes a marker file and starts a
+process (and the copies of `room.py` and `thermostat_blocks.py` import it), a directory, a
+FIFO, a symlink out of the folder and one into a loop, each under a `.yaml` and a `.csv`
+name.
 
 What must hold for every mutant (`check_mutant`), whatever it holds:
 
@@ -18,7 +19,7 @@ What must hold for every mutant (`check_mutant`), whatever it holds:
   (but the outputs asked of `docs` and `diagram`), no file outside the workspace and
   Python's installation is read;
 - a valid spec holds only finite numbers and integers of 64 bits (but in the parameters of
-  its plant and devices, which the plant checks);
+  its plant and devices, which the plant checks, and the defaults of its blocks' code);
 - through the CLI (`validate`, `docs`, `diagram`): exit 0 for a valid spec and 1 for an
   invalid one, no traceback, no unlocated `error:` line (the CLI's last boundary).
 """
@@ -44,6 +45,7 @@ from typing import Any
 from fuzz_strategies import (
     CONVEYOR_SEEDS,
     CSV_SEED,
+    EXTRA_FILES,
     SCRIPTED_SEEDS,
     SPEC_SEEDS,
     SPECS,
@@ -59,8 +61,12 @@ SIGALRM and reported as a hang."""
 PROOF_TIME_S = 1.0
 """The solver's time per subsystem while fuzzing (the default 3 s times a mutant's many
 subsystems would exceed the bound by design, not by a fault)."""
-COMMANDS = ("validate", "docs", "diagram", "docs:latex", "diagram:mermaid")
-"""The CLI commands a sample of spec mutants goes through (`docs:latex`: `--format latex`)."""
+COMMANDS = ("validate", "docs", "diagram", "docs:latex", "diagram:mermaid", "check")
+"""The CLI commands a sample of spec mutants goes through (`docs:latex`: `--format latex`;
+`check`: the spec's properties, unrolled and proved within CHECK_ARGS' bounds)."""
+CHECK_ARGS = ("--steps", "8", "--proof-timeout", "1")
+"""`check`'s bounds while fuzzing (its defaults, 40 steps and 30 s a property, times a
+mutant's properties would exceed the bound by design, not by a fault)."""
 OUT = "out"
 """The workspace folder the CLI's explicit outputs go to."""
 MARKERS = ("TRAP_IMPORTED", "TRAP_PROCESS", "TRAP_CALLED", "PWNED_TAG", "PWNED_TEXT", "PWNED_EXPR")
@@ -132,6 +138,9 @@ def prepare(folder: Path) -> None:
     for source in [*CONVEYOR_SEEDS.values(), *SCRIPTED_SEEDS.values(), CSV_SEED]:
         shutil.copyfile(source, scenarios / source.name)
     (scenarios / "binary.csv").write_bytes(bytes(range(256)) * 4)
+    for rel, source in EXTRA_FILES.items():
+        (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(source, folder / rel)
     for base in (folder, scenarios):
         for suffix in (".yaml", ".csv"):
             (base / f"dir{suffix}").mkdir(exist_ok=True)
@@ -455,6 +464,8 @@ def finite_numbers(system: Any) -> None:
             for f in dataclasses.fields(value):
                 if f.name == "params" and type(value).__name__ in ("Plant", "Device"):
                     continue  # the plant's to check (a plant beside the spec: at run time)
+                if f.name == "params" and type(value).__name__ == "BlockDecl":
+                    continue  # the defaults of the block's code (inf: no limit), not the spec's
                 walk(getattr(value, f.name), f"{where}.{f.name}", depth + 1)
         elif isinstance(value, dict):
             for k, v in value.items():
@@ -556,7 +567,37 @@ def _conveyor(path: Path, folder: Path) -> tuple[Any, str]:
         return None, _spec_error(exc, folder)
     if not isinstance(scenario, Scenario):
         raise Failure("load_scenario returned no Scenario", repr(scenario))
+    faults_drawn(scenario)
     return scenario, "valid"
+
+
+MAX_DRAWN_FAULTS = 6 * 4000
+"""Faults a valid scenario may draw: six kinds, each at most MAX_FAULT_TIMES given times or
+a rate of at most one a second over at most an hour (3,600 on average; 4,000 is over six
+standard deviations above)."""
+
+
+def faults_drawn(scenario: Any) -> None:
+    """A valid scenario's faults are drawn as the cell draws them (from a seeded generator):
+    a bounded number of events, each at a finite time within the run, of finite sizes."""
+    import numpy as np
+
+    from redcube.plant.faults import draw_events
+
+    try:
+        events = draw_events(scenario.faults, np.random.default_rng(0), scenario.duration_s)
+    except Exception as exc:
+        failure = _raised(exc)
+        signature = f"drawing a valid scenario's faults: {failure.signature}"
+        raise Failure(signature, failure.detail) from None
+    if len(events) > MAX_DRAWN_FAULTS:
+        raise Failure("a valid scenario draws too many faults", f"{len(events)} events")
+    for e in events:
+        numbers = (e.due_s, e.duration_s, e.value, *e.draws)
+        if not all(math.isfinite(x) for x in numbers):
+            raise Failure(f"a valid scenario's {e.kind} fault is not finite", repr(e))
+        if not 0.0 <= e.due_s <= max(scenario.duration_s, 3600.0) or e.duration_s < 0:
+            raise Failure(f"a valid scenario's {e.kind} fault is out of the run", repr(e))
 
 
 def _scripted(path: Path, folder: Path) -> tuple[Any, str]:
@@ -608,6 +649,8 @@ def _cli(command: str, spec: Path, folder: Path, ok: bool) -> None:
         args += ["-o", str(folder / OUT / f"description{suffix}"), "--format", fmt or "md"]
     elif name == "diagram":
         args += ["--out", str(folder / OUT / "diagrams"), "--format", fmt or "dot"]
+    elif name == "check":
+        args += CHECK_ARGS
     _WATCH.renderer = True
     try:
         result = CliRunner().invoke(app, args)
@@ -627,7 +670,8 @@ def _cli(command: str, spec: Path, folder: Path, ok: bool) -> None:
     boundary = [row for row in output.splitlines() if row.startswith("error: ")]
     if boundary:
         raise Failure(f"CLI {command}: unlocated {_shape(boundary[0])}", shown)
-    if result.exit_code != (0 if ok else 1):
+    allowed = (0, 1) if ok and name == "check" else (0 if ok else 1,)  # 1: a violation
+    if result.exit_code not in allowed:
         raise Failure(
             f"CLI {command}: exit {result.exit_code} for a {'valid' if ok else 'invalid'} spec",
             shown,

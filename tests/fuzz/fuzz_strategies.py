@@ -45,22 +45,47 @@ T = TypeVar("T")
 
 # -- the files mutants start from ----------------------------------------------------------
 
+GOOD = ROOT / "tests" / "spec" / "good"
+
 SPEC_SEEDS = {
     "agent_a1.yaml": SPECS / "agent_a1.yaml",
     "counter.yaml": SPECS / "examples" / "counter.yaml",
     "thermostat.yaml": SPECS / "examples" / "thermostat.yaml",
     "traffic_light.yaml": SPECS / "examples" / "traffic_light.yaml",
+    "token_ring.yaml": SPECS / "examples" / "token_ring.yaml",
+    "two_counters.yaml": GOOD / "two_counters.yaml",
+    "instances.yaml": GOOD / "instances.yaml",
+    "from_file.yaml": SEEDS / "from_file.yaml",
+    "two_arms.yaml": SEEDS / "two_arms.yaml",
 }
-"""The shipped specs, by the name they get in a workspace (all in its top folder)."""
+"""The shipped specs, by the name they get in a workspace (all in its top folder): the
+examples, two systems of several agents with inter-agent buffers (token_ring, two_counters),
+two of templates and instances (instances: agent and subsystem templates of the spec;
+from_file: a template of `lib/counters.yaml` and one of its own), and a conveyor cell of two
+arms and two cameras whose scenario has faults (two_arms)."""
+
+SCENARIO_SEEDS = {p.name: p for p in sorted((SPECS / "scenarios").glob("*.yaml"))}
+FAULTS_SEED = SEEDS / "faults_all.yaml"
+LIBRARY_SEED = SEEDS / "lib" / "counters.yaml"
 
 COMPANIONS = {
-    "agent_a1.yaml": "scenarios/default.yaml",
-    "traffic_light.yaml": "scenarios/traffic_light.yaml",
+    "agent_a1.yaml": ("scenarios/default.yaml", SCENARIO_SEEDS["default.yaml"]),
+    "traffic_light.yaml": (
+        "scenarios/traffic_light.yaml",
+        SPECS / "examples" / "scenarios" / "traffic_light.yaml",
+    ),
+    "two_arms.yaml": ("scenarios/faults_all.yaml", FAULTS_SEED),
+    "from_file.yaml": ("lib/counters.yaml", LIBRARY_SEED),
 }
-"""The scenario each spec names (relative to the workspace), mutated with the spec intact."""
+"""The file each spec names (relative to the workspace: its scenario, its template file) and
+the seed it is made from, mutated with the spec intact."""
 
-CONVEYOR_SEEDS = {p.name: p for p in sorted((SPECS / "scenarios").glob("*.yaml"))}
-"""The conveyor cell's scenarios, read by `redcube.plant.scenario.load_scenario`."""
+CONVEYOR_SEEDS = {**SCENARIO_SEEDS, FAULTS_SEED.name: FAULTS_SEED}
+"""The conveyor cell's scenarios, read by `redcube.plant.scenario.load_scenario`: the
+shipped ones, and one with every kind of fault (some at given times, some at a rate)."""
+
+EXTRA_FILES = {"lib/counters.yaml": LIBRARY_SEED}
+"""Other files the seeds need in the workspace (relative to it)."""
 
 SCRIPTED_SEEDS = {
     "traffic_light.yaml": SPECS / "examples" / "scenarios" / "traffic_light.yaml",
@@ -1011,7 +1036,514 @@ def op_rename_everywhere(ch: Chooser, tree: Any) -> str | None:
     return f"rename {old!r} everywhere to {new[:40]!r}"
 
 
-TREE_OPS: list[tuple[str, Callable[[Chooser, Any], str | None], int]] = [
+# -- aimed at systems of several agents, templates, faults, several arms -------------------
+
+
+def _agents(tree: Any) -> dict[str, Any]:
+    agents = tree.get("agents") if isinstance(tree, dict) else None
+    return agents if isinstance(agents, dict) else {}
+
+
+def _names_in(tree: Any) -> tuple[list[str], dict[str, list[str]], list[str]]:
+    """The agents, each agent's subsystem and buffer names (SUB.BUF), and the devices."""
+    agents = _agents(tree)
+    buffers: dict[str, list[str]] = {}
+    for agent, body in agents.items():
+        subs = body.get("subsystems") if isinstance(body, dict) else None
+        found = []
+        for sub, sbody in subs.items() if isinstance(subs, dict) else ():
+            for side in ("inputs", "outputs"):
+                bufs = sbody.get(side) if isinstance(sbody, dict) else None
+                found += [f"{sub}.{b}" for b in (bufs if isinstance(bufs, dict) else ())]
+        buffers[str(agent)] = found or ["c.x"]
+    devices = tree.get("devices") if isinstance(tree, dict) else None
+    return (
+        [str(a) for a in agents],
+        buffers,
+        [str(d) for d in (devices if isinstance(devices, dict) else ())],
+    )
+
+
+def op_peer(ch: Chooser, tree: Any) -> str | None:
+    """A buffer's `from` or `to` pointed at another agent's buffer, or at what is no
+    AGENT.SUBSYSTEM.BUFFER: an unknown agent, the own agent, four parts, a device, empty
+    parts, a placeholder."""
+    found = where(tree, lambda p: _last(p) in ("from", "to") and isinstance(get(tree, p), str))
+    if not found:
+        return None
+    path = pick(ch, found)
+    old = get(tree, path)
+    agents, buffers, devices = _names_in(tree)
+    own = str(path[1]) if len(path) > 1 and path[0] == "agents" else "a1"
+    other = pick(ch, agents) if agents else "a2"
+    device = pick(ch, devices) if devices else "E1"
+    how = ch.below(12)
+    new = (
+        f"{other}.{pick(ch, buffers.get(other, ['c.x']))}"  # another agent's buffer
+        if how == 0
+        else f"{own}.{pick(ch, buffers.get(own, ['c.x']))}"  # the own agent, qualified
+        if how == 1
+        else f"{pick(ch, ['a9', 'agents', 'c', 'e', 'memory', 'x' * 300])}.{old}"
+        if how == 2
+        else f"{other}.{old}.x"  # four parts
+        if how == 3
+        else f"{other}.{device}"
+        if how == 4
+        else f"{other}.{device}.x"
+        if how == 5
+        else device
+        if how == 6
+        else pick(ch, [f"{other}..x", f".{old}", f"{old}.", "a.b.c.d.e", "...", f"{other}.c"])
+        if how == 7
+        else pick(ch, ["${peer}.c.x", "${peer}.${peer}.x", "$${peer}.c.x", "${}.c.x"])
+        if how == 8
+        else ".".join([other] * pick(ch, [3, 4, 50]))
+        if how == 9
+        else f"{other}.{pick(ch, ['memory', 'steps', 'new', '🙂', ''])}.x"
+        if how == 10
+        else f"{pick(ch, agents) if agents else own}.{old}"
+    )
+    put(tree, path, new)
+    return f"peer {path} = {new[:80]!r} (was {old[:40]!r})"
+
+
+def op_agents(ch: Chooser, tree: Any) -> str | None:
+    """An agent duplicated (under a new name, a device's, a subsystem's, many times), its
+    `instance_of` pointed at another or an unknown template, or both written at once."""
+    agents = _agents(tree)
+    if not agents:
+        return None
+    name = pick(ch, sorted(map(str, agents)))
+    body = agents[name]
+    how = ch.below(6)
+    if how == 0:
+        _, _, devices = _names_in(tree)
+        new = pick(ch, [f"{name}_2", *devices, "c", "e", "templates", "x" * 300, "a.b"])
+        if new in agents:
+            return None
+        agents[new] = copy.deepcopy(body)
+        return f"agent {name} duplicated as {new[:40]!r}"
+    if how == 1:
+        count = pick(ch, [10, 100, 300])
+        for i in range(count):
+            agents.setdefault(f"{name}_{i}", copy.deepcopy(body))
+        return f"agent {name} duplicated x{count}"
+    templates = tree.get("templates") if isinstance(tree, dict) else None
+    names = sorted(map(str, templates)) if isinstance(templates, dict) else []
+    if not isinstance(body, dict):
+        return None
+    if how == 2 and len(agents) > 1:  # two agents swap the templates they instantiate
+        other = pick(ch, sorted(map(str, agents)))
+        o = agents[other]
+        if isinstance(o, dict) and "instance_of" in body and "instance_of" in o:
+            body["instance_of"], o["instance_of"] = o["instance_of"], body["instance_of"]
+            return f"agents {name} and {other} swap instance_of"
+    if how in (2, 3):
+        new_t: Any = pick(ch, [*names, *names, "missing", "", "agents", None, 1, ["x"]])
+        body["instance_of"] = new_t
+        return f"agent {name} instance_of = {new_t!r}"
+    if how == 4:  # an instance that also writes its subsystems, or a template it is not
+        subs = {"c": {"kind": "control", "period_ms": 10, "behaviours": {}}}
+        body.setdefault("subsystems", subs)
+        body.setdefault("instance_of", pick(ch, names) if names else "t")
+        return f"agent {name} both instance and written out"
+    # a subsystem made an instance of a template (of the wrong kind, perhaps)
+    subs = body.get("subsystems")
+    if not isinstance(subs, dict) or not subs:
+        return None
+    sub = pick(ch, sorted(map(str, subs)))
+    subs[sub] = {"instance_of": pick(ch, [*names, "missing"]), "with": {"to": "c.x", "sub": sub}}
+    return f"subsystem {name}.{sub} = instance of {subs[sub]['instance_of']!r}"
+
+
+PLACEHOLDERS = [
+    "${unknown}",
+    "${}",
+    "${ sub }",
+    "${sub.x}",
+    "${${sub}}",
+    "${sub}${sub}",
+    "${sub",
+    "$${sub}",
+    "$$${sub}",
+    "$",
+    "${" * 500 + "}" * 500,
+    "${" + "x" * 5000 + "}",
+    "${sub}" * 2000,
+    "${peer}",
+    "${lamp}",
+    "${limit}",
+    "${period}",
+    "${start}",
+    "${to}",
+    "x${period}y",
+    "${__class__}",
+    "${🙂}",
+    "${sub}\n${sub}",
+]
+
+
+def op_with(ch: Chooser, tree: Any) -> str | None:
+    """An instance's `with` values: one removed, retyped, made huge, an unknown one added,
+    one made a placeholder (itself, another, unknown), or `with` not a mapping."""
+    found = where(tree, lambda p: _last(p) == "with" and isinstance(get(tree, p), dict))
+    if not found:
+        return None
+    path = pick(ch, found)
+    values = get(tree, path)
+    keys = sorted(map(str, values))
+    key = pick(ch, keys) if keys else "sub"
+    how = ch.below(7)
+    if how == 0 and keys:
+        del values[key]
+        return f"with {path}: {key} removed"
+    if how == 1:
+        values[key] = junk(ch)
+        return f"with {path}: {key} = {values[key]!r}"[:300]
+    if how == 2:
+        old = values.get(key, "c")
+        big: Any = (
+            str(old) * pick(ch, [100, 10_000])
+            if chance(ch, 50)
+            else [copy.deepcopy(old) for _ in range(pick(ch, [100, 5000]))]
+        )
+        values[key] = big
+        return f"with {path}: {key} enlarged"
+    if how == 3:
+        values[pick(ch, ["unknown", "with", "instance_of", "x" * 300, *keys])] = 1
+        return f"with {path}: a parameter added"
+    if how == 4:
+        values[key] = pick(ch, [f"${{{key}}}", *PLACEHOLDERS])
+        return f"with {path}: {key} = {str(values[key])[:60]!r}"
+    if how == 5:
+        for k in keys:
+            values[k] = f"${{{pick(ch, keys)}}}"
+        return f"with {path}: every value a placeholder"
+    put(tree, path, junk(ch))
+    return f"with {path} = {get(tree, path)!r}"[:300]
+
+
+def op_placeholder(ch: Chooser, tree: Any) -> str | None:
+    """`${...}` put into a template's body (as a value, inside a text, as a key) or a
+    parameter's default: unknown, nested, recursive, huge, escaped, unterminated."""
+    if not isinstance(tree, dict) or not isinstance(tree.get("templates"), dict):
+        return None
+    found = [("templates", *p) for p in paths(tree["templates"])]
+    if not found:
+        return None
+    path = pick(ch, found)
+    text = pick(ch, PLACEHOLDERS)
+    how = ch.below(4)
+    value = get(tree, path)
+    if how == 0 or not isinstance(value, (str, dict)):
+        put(tree, path, text)
+        return f"placeholder {path} = {text[:60]!r}"
+    if how == 1 and isinstance(value, str):
+        put(tree, path, value + text)
+        return f"placeholder {path} += {text[:60]!r}"
+    if isinstance(value, dict) and value:
+        key = pick(ch, sorted(map(str, value)))
+        if how == 2:
+            rename(tree, (*path, key), text)
+            return f"placeholder key {path}.{key} -> {text[:60]!r}"
+        value[key] = text
+        return f"placeholder {path}.{key} = {text[:60]!r}"
+    # a parameter whose default is a placeholder (of itself, of another)
+    params = where(tree, lambda p: len(p) > 3 and p[0] == "templates" and p[-2] == "params")
+    if not params:
+        return None
+    param = pick(ch, params)
+    other = pick(ch, params)[-1]
+    if isinstance(get(tree, param), dict):
+        get(tree, param)["default"] = f"${{{other}}}"
+        return f"default of {param} = ${{{other}}}"
+    return None
+
+
+def op_template_cycle(ch: Chooser, tree: Any) -> str | None:
+    """Templates that instantiate each other (or themselves), a chain deeper than allowed,
+    or an instance as a whole template body."""
+    if not isinstance(tree, dict):
+        return None
+    templates = tree.get("templates")
+    if not isinstance(templates, dict) or not templates:
+        return None
+    names = sorted(map(str, templates))
+    a, b = pick(ch, names), pick(ch, names)
+    how = ch.below(4)
+    ta = templates[a]
+    if not isinstance(ta, dict):
+        return None
+    if how == 0 and isinstance(ta.get("agent"), dict):
+        subs = ta["agent"].setdefault("subsystems", {})
+        if isinstance(subs, dict):
+            subs["loop"] = {"instance_of": b, "with": {"sub": "loop", "to": "c.x"}}
+            return f"template {a} has a subsystem instance of {b}"
+    if how == 1:
+        body_key = "agent" if "agent" in ta else "subsystem"
+        ta[body_key] = {"instance_of": b}
+        return f"template {a}'s {body_key} is an instance of {b}"
+    if how == 2:  # a chain of templates, each an instance of the next
+        depth = pick(ch, [7, 8, 9, 20, 100])
+        base = copy.deepcopy(ta)
+        for i in range(depth):
+            templates[f"chain{i}"] = {
+                "agent": {"subsystems": {f"s{i}": {"instance_of": f"chain{i + 1}"}}}
+            }
+        templates[f"chain{depth}"] = base
+        _agents(tree).setdefault("chained", {"instance_of": "chain0"})
+        return f"templates chained {depth} deep"
+    # every template an instance of the next one, in a ring
+    for x, y in zip(names, names[1:] + names[:1], strict=True):
+        t = templates[x]
+        if isinstance(t, dict):
+            key = "agent" if "agent" in t or "subsystem" not in t else "subsystem"
+            t[key] = {"instance_of": y, "with": {}}
+    return f"templates {names} instantiate each other in a ring"
+
+
+TEMPLATE_FILES = [
+    "lib/counters.yaml",
+    "lib/../lib/counters.yaml",
+    "./lib/counters.yaml",
+    "lib",
+    "lib/",
+    "../x.yaml",
+    "../../../../etc/passwd.yaml",
+    "/etc/passwd",
+    "/etc/hosts.yaml",
+    "SELF",
+    "agent_a1.yaml",
+    "token_ring.yaml",
+    "instances.yaml",
+    "scenarios/default.yaml",
+    "scenarios/levels.csv",
+    "trap.py",
+    "dir.yaml",
+    "fifo.yaml",
+    "escape.yaml",
+    "loop.yaml",
+    "missing.yaml",
+    "",
+    "a\x00b.yaml",
+    "x" * 300 + ".yaml",
+    "lib/counters.yaml\n",
+    "LIB/counters.yaml",
+    "/proc/self/environ",
+    "/dev/zero.yaml",
+]
+
+
+def op_template_file(ch: Chooser, tree: Any) -> str | None:
+    """A template taken from a file: outside the folder, the spec itself, a scenario, code,
+    a directory, a FIFO, a symlink out, nothing; with an instance of it."""
+    if not isinstance(tree, dict) or "agents" not in tree:
+        return None
+    templates = tree.get("templates")
+    if not isinstance(templates, dict):
+        templates = {}
+        tree["templates"] = templates
+    file: Any = pick(ch, TEMPLATE_FILES)
+    if file == "SELF":
+        file = pick(ch, sorted(SPEC_SEEDS))  # the spec itself, when it is this one
+    if chance(ch, 10):
+        file = pick(ch, [1, None, ["lib/counters.yaml"], {"file": "lib/counters.yaml"}])
+    entry: dict[str, Any] = {"file": file}
+    if chance(ch, 80):
+        entry["template"] = pick(ch, ["counter", "counter", "idle", "relay", "missing", "", 1])
+    if chance(ch, 15):
+        entry[pick(ch, ["params", "agent", "meaning", "with"])] = {}
+    name = pick(ch, ["counter", "lib", "t", *sorted(map(str, templates))])
+    templates[name] = entry
+    agents = tree["agents"]
+    if isinstance(agents, dict):
+        agents[pick(ch, ["zz", *sorted(map(str, agents))])] = {
+            "instance_of": name,
+            "with": {"sub": pick(ch, ["c", "c2", "e"])},
+        }
+    return f"template {name} from file {str(file)[:80]!r}"
+
+
+FAULT_VALUES: list[Any] = [
+    "nan",
+    "NaN",
+    ".nan",
+    "inf",
+    Raw(".nan"),
+    Raw(".inf"),
+    Raw("-.inf"),
+    Raw("1e999"),
+    1e308,
+    -1e308,
+    5e-324,
+    -1,
+    0,
+    -0.0,
+    10**19,
+    [1e308, 1e308],
+    [-1, 5],
+    [5, 1],
+    [math.nan, 1],
+    [1, 2, 3],
+    [],
+    [[1, 2]],
+    {"min": 1, "max": 2},
+    "1.5 s",
+    "1.5",
+    True,
+    None,
+]
+FAULT_FIELDS = ["rate_per_min", "duration_s", "after_s", "distance_m", "speed_change_mps", "at"]
+
+
+def op_fault(ch: Chooser, tree: Any) -> str | None:
+    """A scenario's faults made absurd: rates, durations, sizes and times as NaN-like texts,
+    1e308, negative, reversed, huge lists of times; unknown kinds; `at` with a rate."""
+    if not isinstance(tree, dict):
+        return None
+    faults = tree.get("faults")
+    if not isinstance(faults, dict):
+        if "cubes" not in tree and "belt" not in tree:
+            return None
+        faults = {"camera_blackout": {"rate_per_min": 1}}
+        tree["faults"] = faults
+    kinds = sorted(map(str, faults))
+    how = ch.below(6)
+    if how == 0 or not kinds:
+        kind = pick(ch, ["camera_dropout", "blackout", "belt_stop", "x" * 300, "", "at"])
+        faults[kind] = pick(ch, [{"rate_per_min": 1}, {}, None, [], 1])
+        return f"fault {kind[:40]!r} added"
+    kind = pick(ch, kinds)
+    entry = faults[kind]
+    if not isinstance(entry, dict):
+        entry = {}
+        faults[kind] = entry
+    if how == 1:  # times: many, unordered, past the run, texts
+        count = pick(ch, [0, 1, 100, 1000, 5000])
+        entry.pop("rate_per_min", None) if chance(ch, 70) else None
+        entry["at"] = pick(
+            ch,
+            [
+                [i * 0.01 for i in range(count)],
+                [30.0] * count,
+                list(range(count, 0, -1)),
+                [1e308, -1, 3599.9, 3600.1],
+                ["5", "nan", None],
+            ],
+        )
+        return f"fault {kind} at: {len(entry['at'])} times"
+    if how == 2:  # both ways of timing, or neither
+        if chance(ch, 50):
+            entry["at"], entry["rate_per_min"] = [1.0], 1
+        else:
+            entry.pop("at", None)
+            entry.pop("rate_per_min", None)
+        return f"fault {kind}: at and rate_per_min {'both' if 'at' in entry else 'neither'}"
+    fname = pick(ch, FAULT_FIELDS)
+    value = pick(ch, FAULT_VALUES)
+    if how == 3 and fname == "at":
+        value = [value]
+    entry[fname] = copy.deepcopy(value)
+    if how == 4 and chance(ch, 50):  # the whole run shortened under the faults
+        tree["duration_s"] = pick(ch, [0.001, 0.5, 1, 3600, 3600.1])
+    return f"fault {kind}.{fname} = {value!r}"[:300]
+
+
+ARM_VALUES: list[Any] = [
+    {},
+    {"base": {"xyz": [0.0, 0.0, 0.0]}},
+    {"base": {"xyz": [0.1, 0.0, 0.0]}},
+    {"base": {"xyz": [0.4, 0.0, 0.0]}},
+    {"base": {"xyz": [1e308, 0.0, 0.0]}},
+    {"base": {"xyz": [Raw(".nan"), 0.0, 0.0]}},
+    {"base": {"xyz": [0.9, 0.0]}},
+    {"base": {"xyz": "here"}},
+    {"base": {"xyz": [0.9, 0.0, 0.0], "rpy": [0, 0, 1e308]}},
+    {"base": {"xyz": [0.9, 0.0, 0.0], "quat": [0, 0, 0, 0]}},
+    {"container": {"pose": {"xyz": [0.0, 0.0, 0.0]}}},
+    {"container": {"pose": {"xyz": [1e6, 1e6, 0.0]}}},
+    {"container": None},
+    {"base": None, "container": {}},
+    {"bsae": {"xyz": [0.9, 0.0, 0.0]}},
+    None,
+    [],
+    1,
+]
+CAMERA_VALUES: list[Any] = [
+    {},
+    {"width": 10**6, "height": 10**6},
+    {"width": 1, "height": 1},
+    {"width": 0},
+    {"fov_deg": 0},
+    {"fov_deg": 180},
+    {"fov_deg": Raw(".nan")},
+    {"pose": {"xyz": [0.0, 0.0, 0.0]}},
+    {"pose": {"xyz": [1e308, 0, 0], "rpy": [0, 0, 0]}},
+    {"pose": None},
+    None,
+    "R1",
+]
+
+
+def op_arms(ch: Chooser, tree: Any) -> str | None:
+    """A conveyor cell's arms and cameras: too close, at one place, too many, absurd poses,
+    misnamed (an arm named like a camera, a device the spec does not declare)."""
+    plant = tree.get("plant") if isinstance(tree, dict) else None
+    if not isinstance(plant, dict) or plant.get("model") != "conveyor_cell":
+        return None
+    params = plant.get("params")
+    if not isinstance(params, dict):
+        params = {}
+        plant["params"] = params
+    which = "arms" if chance(ch, 60) else "cameras"
+    group = params.get(which)
+    if not isinstance(group, dict):
+        group = {"E1": {}} if which == "arms" else {"R1": {}}
+        params[which] = group
+    values = ARM_VALUES if which == "arms" else CAMERA_VALUES
+    how = ch.below(4)
+    if how == 0:  # many of them, in a row or at one place
+        count = pick(ch, [3, 10, 50, 500])
+        step = pick(ch, [0.0, 0.45, 0.9])
+        prefix = "E" if which == "arms" else "R"
+        for i in range(count):
+            value = (
+                {"base": {"xyz": [i * step, 0.0, 0.0]}}
+                if which == "arms"
+                else {"pose": {"xyz": [i * step, 0.4, 0.55]}}
+            )
+            group.setdefault(f"{prefix}{i + 1}", value)
+        return f"{which}: {count} of them, {step} m apart"
+    if how == 1:
+        name = pick(ch, ["E2", "E3", "R1", "R2", "E", "e1", "x" * 300, "a1", "E1.x", "", "c"])
+        group[name] = copy.deepcopy(pick(ch, values))
+        return f"{which}.{name[:40]} = {group[name]!r}"[:300]
+    names = sorted(map(str, group))
+    if not names:
+        return None
+    name = pick(ch, names)
+    if how == 2:
+        group[name] = copy.deepcopy(pick(ch, values))
+        return f"{which}.{name} = {group[name]!r}"[:300]
+    params[which] = pick(ch, [[], None, "E1", {}, [{"E1": {}}], 1])
+    return f"{which} = {params[which]!r}"
+
+
+OpT = tuple[str, Callable[[Chooser, Any], str | None], int]
+
+FEATURE_OPS: list[OpT] = [
+    ("peer", op_peer, 10),
+    ("agents", op_agents, 8),
+    ("with", op_with, 10),
+    ("placeholder", op_placeholder, 10),
+    ("cycle", op_template_cycle, 5),
+    ("file", op_template_file, 6),
+    ("fault", op_fault, 12),
+    ("arms", op_arms, 8),
+]
+"""The ops aimed at inter-agent buffers, templates and instances, faults, several arms."""
+
+TREE_OPS: list[OpT] = [
     ("delete", op_delete, 10),
     ("rename", op_rename, 10),
     ("retype", op_retype, 16),
@@ -1027,7 +1559,11 @@ TREE_OPS: list[tuple[str, Callable[[Chooser, Any], str | None], int]] = [
     ("mix", op_condition_mix, 12),
     ("small", op_small_number, 10),
     ("everywhere", op_rename_everywhere, 10),
+    *FEATURE_OPS,
 ]
+"""Each op with its weight. A mutant's first op is one of FEATURE_OPS 40% of the time; an
+op that finds nothing to do in a file (a fault in a spec, a peer in a scenario) gives way
+to another."""
 
 
 def _weighted(ch: Chooser, ops: Sequence[tuple[str, Any, int]]) -> tuple[str, Any, int]:
@@ -1256,14 +1792,17 @@ def mutate(ch: Chooser, source: Path) -> tuple[bytes, list[str]]:
         data = source.read_bytes()
     else:
         tree = seed_tree(source)
+        aimed = chance(ch, 40)
         for _ in range(1 + ch.below(2) * ch.below(3)):  # one change half of the time
-            name, op, _ = _weighted(ch, TREE_OPS)
-            try:
-                done = op(ch, tree)
-            except (KeyError, IndexError, TypeError):
-                done = None  # the place was removed by an earlier op
-            if done:
-                ops.append(done)
+            for attempt in range(4):  # an op with nothing to do here gives way to another
+                name, op, _ = _weighted(ch, FEATURE_OPS if aimed and attempt < 2 else TREE_OPS)
+                try:
+                    done = op(ch, tree)
+                except (KeyError, IndexError, TypeError, AttributeError):
+                    done = None  # the place was removed by an earlier op
+                if done:
+                    ops.append(done)
+                    break
         try:
             data = dump(ch, tree).encode("utf-8", errors="surrogatepass")
         except (yaml.YAMLError, RecursionError, ValueError, TypeError) as exc:
@@ -1290,14 +1829,9 @@ def make_mutant(ch: Chooser, targets: Sequence[str] = TARGETS) -> Mutant:
         return Mutant("spec", name, name, data, spec=name, ops=ops)
     if target == "companion":
         name = pick(ch, sorted(COMPANIONS))
-        scenario = COMPANIONS[name]
-        source = (
-            CONVEYOR_SEEDS["default.yaml"]
-            if name == "agent_a1.yaml"
-            else SCRIPTED_SEEDS["traffic_light.yaml"]
-        )
+        companion, source = COMPANIONS[name]
         data, ops = mutate(ch, source)
-        return Mutant("companion", scenario, scenario, data, spec=name, ops=ops)
+        return Mutant("companion", companion, companion, data, spec=name, ops=ops)
     if target == "conveyor":
         name = pick(ch, sorted(CONVEYOR_SEEDS))
         data, ops = mutate(ch, CONVEYOR_SEEDS[name])

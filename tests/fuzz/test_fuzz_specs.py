@@ -177,3 +177,55 @@ def test_watching_is_off_outside_a_judgement(workspace: Path, tmp_path: Path) ->
         pass
     (tmp_path / "after.txt").write_text("not watched")
     assert events == []
+
+
+def test_the_aimed_ops_each_change_a_seed_of_their_feature() -> None:
+    """Each op aimed at a new feature finds its place in the seed that has the feature, and
+    the mutant it makes differs from the seed."""
+    import random
+
+    from fuzz_strategies import FAULTS_SEED, FEATURE_OPS, RandomChooser, seed_tree
+
+    seeds = {
+        "peer": SPEC_SEEDS["token_ring.yaml"],
+        "agents": SPEC_SEEDS["instances.yaml"],
+        "with": SPEC_SEEDS["instances.yaml"],
+        "placeholder": SPEC_SEEDS["from_file.yaml"],
+        "cycle": SPEC_SEEDS["instances.yaml"],
+        "file": SPEC_SEEDS["two_counters.yaml"],
+        "fault": FAULTS_SEED,
+        "arms": SPEC_SEEDS["two_arms.yaml"],
+    }
+    assert set(seeds) == {name for name, _, _ in FEATURE_OPS}
+    for name, op, _ in FEATURE_OPS:
+        changed = 0
+        for i in range(20):
+            tree = seed_tree(seeds[name])
+            if op(RandomChooser(random.Random(i)), tree) and tree != seed_tree(seeds[name]):
+                changed += 1
+        assert changed >= 10, (name, changed)
+
+
+def test_the_judge_sees_faults_a_valid_scenario_cannot_draw(workspace: Path, monkeypatch) -> None:
+    import fuzz_harness
+
+    from redcube.plant import faults
+
+    shutil.rmtree(workspace, ignore_errors=True)
+    prepare(workspace)
+    seed = next(m for m in SEEDS if m.seed == "faults_all.yaml")
+    assert check_mutant(seed, workspace).kind == "valid"
+    real = faults.draw_events
+
+    def late(spec, rng, window_s):
+        events = real(spec, rng, window_s)
+        events[0].due_s = float("nan")
+        return events
+
+    monkeypatch.setattr(faults, "draw_events", late)
+    outcome = check_mutant(seed, workspace)
+    assert outcome.failed and "fault is not finite" in outcome.signature
+    monkeypatch.setattr(faults, "draw_events", lambda *a: 1 / 0)
+    outcome = check_mutant(seed, workspace)
+    assert outcome.signature.startswith("drawing a valid scenario's faults: raised")
+    assert fuzz_harness.MAX_DRAWN_FAULTS >= 6 * 3600
