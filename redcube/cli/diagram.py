@@ -15,8 +15,6 @@ from redcube.cli.common import (
     out,
     print_diagnostics,
 )
-from redcube.export.diagrams import VIEWS, ExportError, diagrams, write_diagrams
-from redcube.spec.load import check_spec
 
 
 class View(StrEnum):
@@ -49,6 +47,9 @@ def diagram(
 
     A spec with errors still gives the diagrams of its valid parts, then its errors and exit 1.
     """
+    from redcube.export.diagrams import VIEWS, ExportError, diagrams, write_diagrams
+    from redcube.spec.load import check_spec
+
     result = check_spec(spec)
     if result.system is None:
         print_diagnostics(result.diagnostics)

@@ -16,9 +16,6 @@ from redcube.cli.common import (
     out,
     print_diagnostics,
 )
-from redcube.export.diagrams import ExportError
-from redcube.export.docs import write_docs
-from redcube.spec.load import check_spec
 
 
 class DocFormat(StrEnum):
@@ -44,6 +41,10 @@ def docs(
 
     A spec with errors is described as far as it checked, after its errors; exit 1.
     """
+    from redcube.export.diagrams import ExportError
+    from redcube.export.docs import write_docs
+    from redcube.spec.load import check_spec
+
     result = check_spec(spec)
     if result.system is None:
         print_diagnostics(result.diagnostics)

@@ -7,7 +7,7 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.progress import (
@@ -21,10 +21,11 @@ from rich.progress import (
 
 from redcube.cli.common import EXIT_INVALID, EXIT_OK, err, out, print_diagnostics
 from redcube.errors import SpecError
-from redcube.runtime.engine import Interpreter
-from redcube.runtime.session import RunOptions, run_system
-from redcube.spec.load import check_spec
 from redcube.view.text import table
+
+if TYPE_CHECKING:
+    from redcube.runtime.engine import Interpreter
+    from redcube.runtime.session import RunOptions
 
 
 def run(
@@ -80,6 +81,9 @@ def run(
     ] = False,
 ) -> None:
     """Execute SPEC with the multi-rate interpreter (against its plant, if it has one)."""
+    from redcube.runtime.session import RunOptions, run_system
+    from redcube.spec.load import check_spec
+
     result = check_spec(spec, load_code=True)
     if not result.ok or result.system is None:
         print_diagnostics(result.diagnostics)

@@ -7,20 +7,12 @@ import sys
 import time
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from typer.core import TyperGroup
 
-from redcube.campaign.backends import Backend, CampaignError, LocalBackend, RayBackend, import_ray
-from redcube.campaign.overrides import listing
-from redcube.campaign.plan import CampaignRequest, Plan, make_plan
-from redcube.campaign.plots import draw
-from redcube.campaign.store import Store, prepare, read_json
-from redcube.campaign.summary import summarise, write_summary
-from redcube.campaign.sweep import Progress as CampaignProgress
-from redcube.campaign.sweep import SweepResult, plan_todo, run_sweep
 from redcube.cli.common import (
     EXIT_INVALID,
     EXIT_OK,
@@ -32,8 +24,13 @@ from redcube.cli.common import (
     print_diagnostics,
 )
 from redcube.errors import SpecError
-from redcube.spec.source import load_yaml
-from redcube.spec.templates import expanded
+
+if TYPE_CHECKING:  # the campaign machinery is imported by the commands that use it
+    from redcube.campaign.backends import Backend
+    from redcube.campaign.plan import Plan
+    from redcube.campaign.store import Store
+    from redcube.campaign.sweep import Progress as CampaignProgress
+    from redcube.campaign.sweep import SweepResult
 
 EXIT_FAILED_JOBS = 3
 EXIT_INTERRUPTED = 130
@@ -136,6 +133,11 @@ def run(
     ] = False,
 ) -> None:
     """Run SPEC for every scenario × variant × seed into DIR; rerun to resume."""
+    from redcube.campaign.backends import CampaignError
+    from redcube.campaign.plan import CampaignRequest, make_plan
+    from redcube.campaign.store import prepare
+    from redcube.campaign.sweep import run_sweep
+
     problems = []
     if address is not None and backend != BackendName.ray:
         problems.append("--address names a Ray cluster: give it with --backend ray")
@@ -184,6 +186,8 @@ def run(
 def _backend(
     name: BackendName, address: str | None, jobs: int | None, timeout: float | None, store: Store
 ) -> Backend:
+    from redcube.campaign.backends import CampaignError, LocalBackend, RayBackend, import_ray
+
     if name == BackendName.ray:
         try:
             import_ray()
@@ -202,6 +206,8 @@ def cores() -> int:
 
 
 def _where(backend: Backend) -> str:
+    from redcube.campaign.backends import LocalBackend, RayBackend
+
     if isinstance(backend, RayBackend):
         cluster = (
             f"the Ray cluster at {backend.address}" if backend.address else "a local Ray instance"
@@ -227,7 +233,7 @@ def _started(plan: Plan, store: Store, backend: Backend, p: CampaignProgress, st
 
 def _dry_run(plan: Plan, store: Store, backend: Backend) -> None:
     from redcube.campaign.store import CAMPAIGN, locked, write_json
-    from redcube.campaign.sweep import campaign_record, describe_variants
+    from redcube.campaign.sweep import campaign_record, describe_variants, plan_todo
 
     try:
         with locked(store):
@@ -310,6 +316,10 @@ def _status(p: CampaignProgress) -> str:
 
 
 def _finish(result: SweepResult, store: Store, *, plots: bool, quiet: bool) -> None:
+    from redcube.campaign.backends import CampaignError
+    from redcube.campaign.plots import draw
+    from redcube.campaign.summary import summarise, write_summary
+
     if result.interrupted:
         err.print(
             f"interrupted: {result.ran} job{'s' * (result.ran != 1)} finished in this session; "
@@ -373,6 +383,11 @@ def summary_cmd(
     ] = None,
 ) -> None:
     """Aggregate DIR's reports again: rewrite summary.csv and summary.md, and print it."""
+    from redcube.campaign.backends import CampaignError
+    from redcube.campaign.plots import draw
+    from redcube.campaign.store import Store, read_json
+    from redcube.campaign.summary import summarise, write_summary
+
     if not folder.is_dir() or read_json(folder / "campaign.json") is None:
         raise fail(f"{folder}: not a campaign folder (no campaign.json): give the --out of a sweep")
     store = Store(folder)
@@ -399,6 +414,10 @@ def paths_cmd(
 ) -> None:
     """List the override PATHs of SPEC's periods, initial memory, block and device
     parameters, each with its value now (any other key can be named too)."""
+    from redcube.campaign.overrides import listing
+    from redcube.spec.source import load_yaml
+    from redcube.spec.templates import expanded
+
     try:
         doc = expanded(load_yaml(spec))
     except SpecError as exc:

@@ -9,8 +9,6 @@ import typer
 
 from redcube.cli.common import EXIT_INVALID, fail, guarded, out, print_diagnostics
 from redcube.errors import SpecError
-from redcube.runtime.trace import read_trace
-from redcube.view.timeline import summary_lines
 
 app = typer.Typer(help="Read run traces: timelines, totals and plots.", no_args_is_help=True)
 
@@ -27,6 +25,9 @@ def summary(
     ] = 12,
 ) -> None:
     """Each subsystem's behaviour timeline and, per behaviour, its time and entries."""
+    from redcube.runtime.trace import read_trace
+    from redcube.view.timeline import summary_lines
+
     try:
         data = read_trace(trace)
     except SpecError as exc:

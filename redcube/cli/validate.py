@@ -9,10 +9,7 @@ from typing import Annotated
 import typer
 
 from redcube.cli.common import EXIT_INVALID, EXIT_OK, out, print_diagnostics
-from redcube.expr.proofs import DEFAULT_TIMEOUT_S, time_limit
-from redcube.spec.check import buffer_line, inter_agent_buffers
-from redcube.spec.load import check_spec
-from redcube.spec.templates import source_schema
+from redcube.expr.limits import DEFAULT_TIMEOUT_S
 
 
 def validate(
@@ -30,6 +27,10 @@ def validate(
     ] = DEFAULT_TIMEOUT_S,
 ) -> None:
     """Check specs and prove what can be proved; exit 1 if any spec is invalid."""
+    from redcube.expr.proofs import time_limit
+    from redcube.spec.check import buffer_line, inter_agent_buffers
+    from redcube.spec.load import check_spec
+
     code = EXIT_OK
     for path in specs:
         with time_limit(proof_timeout):
@@ -76,6 +77,8 @@ def _count(n: int, noun: str) -> str:
 
 def schema() -> None:
     """Print the JSON Schema of the spec format (for editor completion and checking)."""
+    from redcube.spec.templates import source_schema
+
     data = source_schema()
     data["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     data["title"] = "redcube spec, version 1"

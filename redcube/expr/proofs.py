@@ -24,12 +24,10 @@ from typing import Any
 import z3
 
 from redcube.expr.bound import Lit, Var
+from redcube.expr.limits import DEFAULT_TIMEOUT_S as DEFAULT_TIMEOUT_S
 from redcube.expr.parse import Cmp, New, Node, walk
 from redcube.expr.smt import BOOL, Key, Vocabulary, encode, exact, value_text
 from redcube.spec.types import ValueType
-
-DEFAULT_TIMEOUT_S = 3.0
-"""The time limit of one subsystem's proofs, all queries together (`--proof-timeout`)."""
 
 GRACE_MS = 100
 """How long a query may still take once a subsystem's time limit has run out."""

@@ -7,18 +7,20 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from redcube.cli import diagram, docs_cmd, run, trace_cmd, validate
 from redcube.cli.main import app
+from redcube.runtime import trace
+from redcube.spec import load
 from redcube.view import series
 
 SPEC = str(Path(__file__).resolve().parents[2] / "specs" / "examples" / "counter.yaml")
 
+# the commands import the library when they run, so the library's own function is broken
 COMMANDS = [
-    (validate, "check_spec", ["validate", SPEC]),
-    (run, "check_spec", ["run", SPEC]),
-    (diagram, "check_spec", ["diagram", SPEC, "--out", "OUT"]),
-    (docs_cmd, "check_spec", ["docs", SPEC]),
-    (trace_cmd, "read_trace", ["trace", "summary", SPEC]),
+    (load, "check_spec", ["validate", SPEC]),
+    (load, "check_spec", ["run", SPEC]),
+    (load, "check_spec", ["diagram", SPEC, "--out", "OUT"]),
+    (load, "check_spec", ["docs", SPEC]),
+    (trace, "read_trace", ["trace", "summary", SPEC]),
     (series, "read_fields", ["trace", "plot", SPEC]),
 ]
 FAULTS = [
@@ -54,7 +56,7 @@ def test_ctrl_c_is_not_swallowed(monkeypatch) -> None:
     def interrupted(*a: object, **k: object) -> None:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(validate, "check_spec", interrupted)
+    monkeypatch.setattr(load, "check_spec", interrupted)
     result = CliRunner().invoke(app, ["validate", SPEC])
     assert result.exit_code != 0 and result.exit_code != 1
 
