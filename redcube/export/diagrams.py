@@ -41,6 +41,9 @@ MAX_STEM = 120
 TEXT_FORMATS = {"dot": ".dot", "mermaid": ".mmd"}
 RENDERED_FORMATS = {"svg": ".svg", "png": ".png", "pdf": ".pdf"}
 DOT_TIMEOUT_S = 60
+DOT_BATCH = 64
+"""DOT files rendered by one run of `dot` (a run per file cost a spec of 300 agents over a
+minute, nearly all of it starting `dot`)."""
 
 
 class ExportError(RedcubeError):
@@ -139,6 +142,35 @@ def render_with_dot(dot_file: Path, fmt: str, program: str) -> Path:
     return target
 
 
+def render_all_with_dot(dot_files: list[Path], fmt: str, program: str) -> list[Path]:
+    """Run `dot -T<fmt>` on written DOT files, DOT_BATCH files a run; each output lies
+    beside its DOT file. When a run fails, its files are rendered one by one, so the error
+    names the file Graphviz refused."""
+    suffix = RENDERED_FORMATS[fmt]
+    out: list[Path] = []
+    for start in range(0, len(dot_files), DOT_BATCH):
+        batch = dot_files[start : start + DOT_BATCH]
+        try:
+            run = subprocess.run([program, f"-T{fmt}", "-O", *map(str, batch)],
+                                 capture_output=True, text=True, timeout=DOT_TIMEOUT_S,
+                                 check=False)
+        except subprocess.TimeoutExpired:
+            run = None
+        except OSError as exc:
+            raise ExportError(f"Graphviz could not render {batch[0]}: {exc}") from exc
+        if run is None or run.returncode != 0:
+            out += [render_with_dot(f, fmt, program) for f in batch]
+            continue
+        for f in batch:  # -O names the output FILE.dot.svg
+            target = f.with_suffix(suffix)
+            try:
+                f.with_name(f.name + suffix).replace(target)
+            except OSError as exc:
+                raise ExportError(f"cannot write {target}: {exc.strerror or exc}") from exc
+            out.append(target)
+    return out
+
+
 def write_diagrams(items: list[Diagram], folder: Path, fmt: str) -> WriteResult:
     """Write every diagram into `folder` in `fmt`; returns the paths written, in order."""
     if fmt not in TEXT_FORMATS and fmt not in RENDERED_FORMATS:
@@ -156,7 +188,6 @@ def write_diagrams(items: list[Diagram], folder: Path, fmt: str) -> WriteResult:
             f"Graphviz's `dot` program is not installed, so no {fmt.upper()} was rendered; "
             "the DOT files were written instead (install Graphviz, e.g. `apt-get install "
             f"graphviz`, then run `dot -T{fmt} FILE.dot -o FILE.{fmt}`)")
-    for d in items:
-        dot_file = _write(folder / f"{d.stem}.dot", render_text(d, "dot"))
-        result.paths.append(render_with_dot(dot_file, fmt, program) if program else dot_file)
+    dot_files = [_write(folder / f"{d.stem}.dot", render_text(d, "dot")) for d in items]
+    result.paths += render_all_with_dot(dot_files, fmt, program) if program else dot_files
     return result

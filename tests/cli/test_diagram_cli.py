@@ -124,3 +124,31 @@ def test_usage_errors_are_exit_2(runner: CliRunner) -> None:
     assert runner.invoke(app, ["diagram"]).exit_code == 2
     assert runner.invoke(app, ["diagram", str(TRAFFIC_LIGHT), "--view", "nope"]).exit_code == 2
     assert runner.invoke(app, ["diagram", str(TRAFFIC_LIGHT), "--format", "gif"]).exit_code == 2
+
+
+@pytest.mark.skipif(diagrams_module.dot_program() is None, reason="Graphviz is not installed")
+def test_many_diagrams_are_rendered_a_batch_a_run_and_a_refused_one_is_named(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import subprocess
+
+    from redcube.export.diagrams import DOT_BATCH, ExportError, render_all_with_dot
+
+    files = []
+    for i in range(DOT_BATCH + 3):
+        files.append(tmp_path / f"g{i}.x.dot")
+        files[-1].write_text(f"digraph {{ a{i} -> b }}\n")
+    runs: list[list[str]] = []
+    real = subprocess.run
+    monkeypatch.setattr(subprocess, "run", lambda argv, **kw: runs.append(argv) or real(argv, **kw))
+    program = diagrams_module.dot_program()
+    written = render_all_with_dot(files, "svg", program)
+    assert len(runs) == 2  # DOT_BATCH files, then 3
+    assert written == [f.with_suffix(".svg") for f in files]
+    assert all(p.read_bytes().startswith(b"<?xml") for p in written)
+    assert sorted(p.name for p in tmp_path.iterdir() if ".dot." in p.name) == []
+    files[5].write_text("digraph { a -> }\n")
+    runs.clear()
+    with pytest.raises(ExportError, match=f"Graphviz refused {files[5]}"):
+        render_all_with_dot(files, "svg", program)
+    assert len(runs) == 1 + 6  # the batch, then its files one by one up to the refused one

@@ -1,4 +1,5 @@
-"""What the fuzzer found that needs a file system to show (symlinks, FIFOs): each once, here.
+"""What the fuzzer found that needs a file system (symlinks, FIFOs) or Graphviz to show: each
+once, here.
 
 The other findings are cases of the corpora (`tests/spec/bad/`, `tests/plants/bad/`).
 """
@@ -133,3 +134,37 @@ def test_a_bad_byte_after_a_byte_order_mark_is_located(tmp_path: Path) -> None:
         (d,) = check_spec(path).diagnostics
         assert (d.location.line, d.location.col) == (2, 10), d
         assert d.message == "file is not UTF-8 text (binary?)"
+
+
+def test_the_figures_of_a_spec_of_300_agents_take_few_runs_of_dot(
+    tmp_path: Path, monkeypatch
+) -> None:
+    """A mutant with an agent copied 300 times: `docs` drew its hundreds of figures with a
+    run of Graphviz each and did not answer within a minute; now DOT_BATCH figures take one
+    run."""
+    import copy
+    import subprocess
+
+    import pytest
+    import yaml
+    from typer.testing import CliRunner
+
+    from redcube.cli.main import app
+    from redcube.export import diagrams
+
+    if diagrams.dot_program() is None:
+        pytest.skip("Graphviz is not installed")
+    ring = Path(__file__).resolve().parents[2] / "specs" / "examples" / "token_ring.yaml"
+    tree = yaml.safe_load(ring.read_text(encoding="utf-8"))
+    for i in range(300):
+        tree["agents"][f"a2_{i}"] = copy.deepcopy(tree["agents"]["a2"])
+    spec = tmp_path / "ring.yaml"
+    spec.write_text(yaml.safe_dump(tree, sort_keys=False))
+    runs = []
+    real = subprocess.run
+    monkeypatch.setattr(subprocess, "run", lambda argv, **kw: runs.append(argv) or real(argv, **kw))
+    result = CliRunner().invoke(app, ["docs", str(spec), "-o", str(tmp_path / "ring.md")])
+    assert result.exit_code == 1 and "Traceback" not in result.output  # a2_0... is no peer
+    figures = list((tmp_path / "ring_figures").glob("*.svg"))
+    assert len(figures) > 300
+    assert len(runs) <= -(-len(figures) // diagrams.DOT_BATCH)
