@@ -1,9 +1,9 @@
 """Every `redcube` command shown in README.md and docs/*.md runs as shown.
 
 Commands are taken from ```sh blocks and run with the CLI in a scratch folder holding a copy
-of specs/ (so files they write land there). Runs of the reference agent get
-`--duration 2` appended: the full scenarios are exercised by the end-to-end tests and the
-seed sweep, and would take minutes each here.
+of specs/ (so files they write land there). Runs of the reference agent (alone or twice,
+two_arms.yaml) get `--duration 2` appended: the full scenarios are exercised by the
+end-to-end tests and the seed sweep, and would take minutes each here.
 """
 
 from __future__ import annotations
@@ -65,7 +65,8 @@ def test_documented_command_runs(doc, command, tmp_path, monkeypatch):
     if ">" in command:
         command, redirect = (part.strip() for part in command.split(">", 1))
     argv = shlex.split(command)[1:]
-    if argv[0] == "run" and "agent_a1" in argv[1] and "--duration" not in argv:
+    long_runs = ("agent_a1", "two_arms")
+    if argv[0] == "run" and any(n in argv[1] for n in long_runs) and "--duration" not in argv:
         argv += ["--duration", "2"]
     if "--rerun" in argv and not rerun_available():
         pytest.skip("the rerun extra is not installed: pip install -e '.[rerun]'")

@@ -1,10 +1,11 @@
 # More red cubes than one arm can keep up with at the belt's top speed.
 #
 # The reference agent's pick cycle (one grasp to the next, the belt at 0.10 m/s and red
-# cubes only, 0.12 m apart, so that a cube is always waiting) is 3.0 s (median of 9
-# cycles; 2.6 to 3.2 s, once 6.0 s): one arm keeps up with a red cube every 0.30 m of belt at
-# most. Here cubes come every 0.15 m on average and 3 in 4 are red: a red cube every 0.20 m,
-# every 2.0 s, so one arm can bin about two in three of them; the rest pass it.
+# cubes only, 0.12 m apart, so that a cube is always waiting: benchmarks/pick_cycle.py) is
+# 3.0 s (median of 9 cycles on seed 1; 2.6 to 3.2 s, once 6.0 s): one arm keeps up with a
+# red cube every 0.30 m of belt at most. Here cubes come every 0.15 m on average and 3 in 4
+# are red: a red cube every 0.20 m, every 2.0 s. specs/agent_a1.yaml alone binned 63, 49,
+# 55, 6 and 34 % of them on seeds 1-5 (41 % of 154; docs/reference-agent.md, "Two arms").
 seed: 1
 duration_s: 60
 belt:
