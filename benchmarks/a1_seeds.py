@@ -8,7 +8,9 @@ is then resumable and can be summarised and plotted with `redcube sweep summary 
 spawned / binned / missed / dropped, other cubes binned, the median grasp error, the
 real-time factor and the p99 step compute of each subsystem; then the totals against the
 bar (>= 98 % of red cubes binned, no other cube binned, median grasp error <= 3 mm), and
-every cube that was not handled as it should have been.
+every cube that was not handled as it should have been. With a scenario that has faults
+(docs/plant.md, "Faults"): per seed the faults injected of each kind and how often c1 began
+a Pick, and per kind what became of the cubes it touched (`fault_effects`).
 
 Run: python benchmarks/a1_seeds.py [--spec F] [--scenario F] [--seeds 1-10] [--workers 2]
      [--duration S] [--out DIR] [--json OUT]
@@ -117,7 +119,65 @@ def main() -> int:
             f"{c.get('yaw_deg', 0):.0f} deg lateral {c.get('lateral_m', 0) * 1000:.0f} mm -> {c['outcome']} "
             f"(grasp {c['t_grasp_s']}, release {c['t_release_s']}, error {c['grasp_error_mm']})"
         )
+    if any(r.get("faults") for r in ok):
+        print_faults(ok)
     return 0
+
+
+KINDS = ("camera_blackout", "frame_freeze", "gripper_slip", "belt_stop", "belt_jerk", "cube_knock")
+
+
+def print_faults(reports: list[dict]) -> None:
+    """Per seed: red cubes, binned, other cubes binned, each kind's faults injected, how
+    often c1 began a Pick; then per kind what became of the cubes the faults touched."""
+    print()
+    heads = ["blackout", "freeze", "slip", "stop", "jerk", "knock"]
+    print(f"{'seed':>4} {'red':>4} {'binned':>6} {'other binned':>12} " + " ".join(f"{h:>8}" for h in heads) + f" {'Picks':>5}")
+    for r in reports:
+        faults = r.get("faults") or {}
+        counts = [faults.get(k, {}).get("injected", 0) for k in KINDS]
+        picks = r.get("behaviours", {}).get("c1", {}).get("selected", {}).get("Pick", 0)
+        print(
+            f"{r['seed']:>4} {r['targets_spawned']:>4} {r['targets_binned']:>6} {r['non_targets_binned']:>12} "
+            + " ".join(f"{n:>8}" for n in counts)
+            + f" {picks:>5}"
+        )
+    for kind, line in fault_effects(reports).items():
+        print(f"  {kind}: {line}")
+
+
+def fault_effects(reports: list[dict]) -> dict[str, str]:
+    """What became of the cubes each kind of fault touched, over all the reports: a slip's and
+    a knock's cube; for the faults that last, the red cubes being picked meanwhile (seen,
+    not yet grasped: from 2 s after spawning to the grasp) and those carried meanwhile."""
+    out = {}
+    for kind in KINDS:
+        events = [(r, e) for r in reports for e in (r.get("faults") or {}).get(kind, {}).get("events", [])]
+        if not events:
+            out[kind] = "none injected"
+            continue
+        outcomes: dict[str, int] = {}
+        touched = 0
+        for r, e in events:
+            cubes = {c["id"]: c for c in r["cubes"]}
+            if kind in ("gripper_slip", "cube_knock"):
+                hit = [cubes[e["cube"]]]
+            else:
+                start, end = e["t_s"], e["t_s"] + e["duration_s"]
+                hit = [
+                    c for c in cubes.values()
+                    if c["target"] and c["t_spawn_s"] + 2.0 < end
+                    and (c["t_grasp_s"] is None or c["t_grasp_s"] > start)
+                    and (c.get("end_s") is None or c["end_s"] > start)
+                ]
+            touched += len(hit)
+            for c in hit:
+                key = f"{'red' if c['target'] else 'other'} {c['outcome']}"
+                outcomes[key] = outcomes.get(key, 0) + 1
+        what = ", ".join(f"{n} {k}" for k, n in sorted(outcomes.items())) or "no cube"
+        scope = "its cube" if kind in ("gripper_slip", "cube_knock") else "red cubes being picked meanwhile"
+        out[kind] = f"{len(events)} injected; {scope}: {what}"
+    return out
 
 
 if __name__ == "__main__":

@@ -114,6 +114,12 @@ agents:
             symbol: "{}^{E}_{P}T_d"
             meaning: "desired pose of the container relative to the gripper (the release pose: the cube's centre 0.25 m above its bottom)"
             init: {xyz: [0.0, 0.0, 0.25], rpy_deg: [180, 0, 0]}
+          T_0_W:
+            type: pose
+            symbol: "{}^{0}T_{W}"
+            meaning: "the gripper's waiting pose in the global frame (the arm's home: just downstream of the camera's view, 0.20 m above the belt)"
+            init: {xyz: [-0.05, 0.40, 0.30], rpy_deg: [180, 0, 0]}
+            extension: "a gripper left hovering over the belt after a Pick given up, or after a cube slipped out of it, hides the cubes from the camera"
           k:
             type: float
             unit: m
@@ -247,18 +253,35 @@ agents:
                 meaning: "gripper opening to command"
         behaviours:
           Idle:
-            meaning: no cube to pick and nothing carried; hold still
+            meaning: no cube to pick and nothing carried; hold still, or wait clear of the camera's view
             initial: not new(x_r) and STATUS == FREE
             terminal: true
             transitions:
               - target: y_e
-                set:
-                  T_E_dpc: {value: identity}
-                  n_d: n_d
-                  w_e: w_p
+                when: new(x_e)
+                extension: >-
+                  a gripper over the camera's view of the belt goes to the waiting pose, the
+                  fingers open (a Pick given up may leave them closed on a cube's corner); before
+                  the gripper's first pose (x_e not new) nothing is sent and e1_1 holds the arm
+                blocks:
+                  - call: redcube.agents.a1.grasp:predict_gripper
+                    label: gripper pose now
+                    in: {X_0E: x_e.T_0E_c}
+                  - call: redcube.agents.a1.tracking:clear_the_view
+                    label: clear the view
+                    in: {X_0E: X_0E_hat, X_0W: T_0_W}
+                    params: {view_min: [-0.45, 0.15], view_max: [-0.03, 0.65]}
+                  - call: redcube.agents.a1.control:regulator
+                    label: regulator R
+                    in: {error: error}
+                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002, tolerance_rad: 0.035, gain: 0.7}
+                set: {T_E_dpc: motion, n_d: n_d, w_e: w_max}
               - target: memory
-                extension: no command in flight after a still one
-                set: {u_prev: {value: identity}}
+                when: new(x_e)
+                blocks:
+                  - call: redcube.agents.a1.grasp:remember
+                    label: command in flight
+                set: {u_prev: u}
           Pick:
             meaning: approach the seen cube and close the gripper on it
             initial: new(x_r) and STATUS == FREE
@@ -276,7 +299,8 @@ agents:
                     in: {X_0C: T_0_C, X_CG: x_r.T_CG_c, t_img: x_r.t_img, w: x_r.w, p: track_p, v: track_v,
                          t_p: track_t, w_f: track_w, yaw_f: track_yaw, n: track_n}
                     params: {belt_direction: [1, 0, 0], gain_v: 0.3, gate_m: 0.03, outlier_m: 0.0025,
-                             outlier_w_m: 0.002, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2}
+                             outlier_w_m: 0.002, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2,
+                             restart_speed: 0.15}
                   - call: redcube.agents.a1.control:object_in_gripper
                     label: object in the gripper frame
                     in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}
@@ -309,7 +333,7 @@ agents:
                   - call: redcube.agents.a1.grasp:pick_status
                     label: status
                     in: {closing: closing_next, w_c: x_e.w_c, w: w_next, t_p: t_p_next, n: n_next}
-                    params: {stall_m: 0.0003, empty_m: 0.002, lost_after_s: 1.0, x_max: 0.40}
+                    params: {stall_m: 0.0003, empty_m: 0.002, lost_after_s: 1.0, x_max: 0.40, stuck_after_s: 2.0}
                   - call: redcube.agents.a1.grasp:remember
                     label: command in flight
                 set: {STATUS: STATUS, w_p: w_e, give_up: give_up, closing: closing_after, releasing: {value: false},
@@ -462,6 +486,15 @@ agents:
           a typical camera gives 25 frames/s; at 0.1 m/s the cube moves at most 4 mm between
           frames, which is acceptable; a shorter step adds no information
         meaning: the interface to the camera; finds the red cube and measures it
+        memory:
+          frame_crc:
+            type: int
+            symbol: "c_{I}"
+            meaning: "the CRC-32 of the last image (-1: none yet)"
+            init: -1
+            extension: >-
+              a stalled camera sends its last image again; measured again, it would put the
+              cube where it was at a newer time, and c1 would take the cube to have stopped
         inputs:
           x_R:
             from: R1
@@ -507,8 +540,15 @@ agents:
               share their period, so the image arrives in the tick of the step and t is the
               time it was taken
             transitions:
+              - target: memory
+                extension: an image that is the last one again, byte for byte, is not measured
+                blocks:
+                  - call: redcube.agents.a1.receptor:same_image
+                    label: the same image again?
+                    in: {image: x_R.image, previous: frame_crc}
+                set: {frame_crc: digest}
               - target: y_c
-                when: found
+                when: fresh and found
                 blocks:
                   - call: redcube.agents.a1.receptor:measure_red_cube
                     label: red cube pose and width from the image

@@ -246,3 +246,50 @@ def test_the_speed_is_estimated_along_the_belt_only():
         n=1,
     )
     np.testing.assert_allclose(second["v_next"], [0.1, 0.0, 0.0], atol=1e-9)
+
+
+def test_clear_the_view_sends_a_gripper_over_the_camera_s_view_to_the_waiting_pose():
+    wait = pin.SE3(DOWN, np.array([-0.05, 0.40, 0.30]))
+    over_belt = pin.SE3(DOWN, np.array([-0.26, 0.41, 0.25]))
+    error = tracking.clear_the_view(X_0E=over_belt, X_0W=wait)["error"]
+    assert np.allclose((over_belt * error).translation, wait.translation)
+    over_bin = pin.SE3(DOWN, np.array([0.35, -0.15, 0.25]))  # after a Place: hold still
+    assert tracking.clear_the_view(X_0E=over_bin, X_0W=wait)["error"].isIdentity()
+    at_wait = tracking.clear_the_view(X_0E=wait, X_0W=wait)["error"]  # there: stays
+    assert np.allclose(at_wait.translation, 0.0) and np.allclose(at_wait.rotation, np.eye(3))
+
+
+def test_a_young_track_that_would_rush_along_starts_again():
+    """A cube falling back onto the belt seems to rush along as it falls: the track restarts
+    from the newer measurement instead of taking up a speed the belt never has."""
+    first = track(restart_speed=0.15)
+    rushing = dict(
+        X_CG=cube_in_camera(-0.292, 0.4),  # 8 mm in 40 ms: 0.2 m/s
+        t_img=1.04,
+        t=1.05,
+        p=first["p_next"],
+        v=first["v_next"],
+        t_p=first["t_p_next"],
+        w_f=first["w_next"],
+        yaw_f=first["yaw_next"],
+        n=first["n_next"],
+    )
+    again = track(restart_speed=0.15, **rushing)
+    assert again["n_next"] == 1 and again["t_p_next"] == 1.04
+    np.testing.assert_allclose(again["v_next"], 0.0)
+    np.testing.assert_allclose(again["p_next"], [-0.292, 0.4, 0.125], atol=1e-12)
+    kept = track(**rushing)  # without the limit: the speed is taken (clipped to max_speed)
+    assert kept["n_next"] == 2
+    np.testing.assert_allclose(kept["v_next"], [0.2, 0.0, 0.0], atol=1e-9)
+
+
+def test_a_grasp_stalled_on_something_wider_than_the_cube_is_given_up_in_time():
+    X_0G = pin.SE3(np.eye(3), np.array([-0.2, 0.4, 0.125]))
+    common = dict(w=0.054, k=0.01, t_p=10.0, X_0G=X_0G, n=4, stuck_after_s=2.0)
+    corner = dict(closing=True, w_c=0.0591, w_c_prev=0.0591)  # pressing on a corner
+    waiting = grasp.pick_status(**corner, t=11.5, **common)
+    assert waiting["STATUS"] == "FREE" and not waiting["give_up"] and waiting["closing_after"]
+    stuck = grasp.pick_status(**corner, t=12.1, **common)
+    assert stuck["give_up"] and not stuck["closing_after"] and stuck["n_after"] == 0
+    held = grasp.pick_status(True, 0.0541, 0.0541, t=12.1, **common)  # a grasp still holds
+    assert held["STATUS"] == "BUSY" and not held["give_up"]

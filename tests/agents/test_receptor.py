@@ -286,3 +286,16 @@ def test_size_and_centre_solve_the_top_face_height(s, height, cx, cy, fx, fy) ->
     size, centre = solve_size(seen, belt, camera_centre, belt)
     assert size == pytest.approx(s, rel=1e-9)
     assert np.allclose(centre, face_centre, atol=1e-12)
+
+
+def test_same_image_tells_a_frame_repeated_byte_for_byte():
+    from redcube.agents.a1.receptor import same_image
+
+    image = np.zeros((48, 64, 3), dtype=np.uint8)
+    image[10:20, 10:20] = (200, 30, 30)
+    first = same_image(image=image, previous=-1)
+    assert first["fresh"]
+    again = same_image(image=image.copy(), previous=first["digest"])
+    assert not again["fresh"] and again["digest"] == first["digest"]
+    moved = np.roll(image, 1, axis=0)
+    assert same_image(image=moved, previous=first["digest"])["fresh"]

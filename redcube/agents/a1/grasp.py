@@ -10,6 +10,8 @@ cube that slipped out while carried: the ways out of Pick and Place the seed lac
 
 from __future__ import annotations
 
+import math
+
 import pinocchio as pin
 
 from redcube.blocks import transition_block
@@ -51,7 +53,7 @@ def grip(arrived: bool, closing: bool, w: float, k: float, w_max: float) -> dict
         "n": "int",
     },
     writes={"STATUS": "enum", "give_up": "bool", "closing_after": "bool", "n_after": "int"},
-    params=("stall_m", "empty_m", "lost_after_s", "x_max"),
+    params=("stall_m", "empty_m", "lost_after_s", "x_max", "stuck_after_s"),
     latex=r"STATUS = \begin{cases} BUSY & \text{closing} \wedge w_c \text{ stalled above } w - k \\"
     r" FREE & \text{otherwise}\end{cases}",
 )
@@ -69,18 +71,22 @@ def pick_status(
     empty_m: float = 0.002,
     lost_after_s: float = 1.0,
     x_max: float = 0.40,
+    stuck_after_s: float = math.inf,
 ) -> dict[str, object]:
     """BUSY once the closing fingers stall on the cube; give up when they close on nothing,
     when the cube has not been seen for `lost_after_s`, or when it passes `x_max` (frame 0)
-    before the grasp, beyond which the arm cannot follow it. Giving up forgets the track
-    and the closing latch, so the next Pick starts afresh."""
+    before the grasp, beyond which the arm cannot follow it; and, once closing, when the
+    grasp has neither held nor closed on nothing `stuck_after_s` after the cube was last
+    seen (the fingers stalled on something wider than the cube: a corner of a cube that is
+    not where the track says, pinned against the belt). Giving up forgets the track and
+    the closing latch, so the next Pick starts afresh."""
     if closing:
         if w_c < w - k + empty_m:
             status, give_up = "FREE", True
         elif abs(w_c - w_c_prev) <= stall_m and w_c <= w + empty_m:
             status, give_up = "BUSY", False
         else:
-            status, give_up = "FREE", False
+            status, give_up = "FREE", (t - t_p) > stuck_after_s
     else:
         status = "FREE"
         give_up = (t - t_p) > lost_after_s or float(X_0G.translation[0]) > x_max

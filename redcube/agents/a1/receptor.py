@@ -8,11 +8,16 @@ cube's top face is a square of side s lying at height belt + s, which fixes s (s
 With no red cube in view the block writes `found = False`, the identity pose and width 0;
 the spec only sends to c1 when `found`, so c1's buffer is then not new. With several, it
 reports the one farthest downstream: it leaves the arm's reach first.
+
+`same_image` tells a frame that is the previous one again, byte for byte (a stalled camera
+sends its last frame again): measuring it would report the cube where it was, at a newer
+time, and the track would take the cube to have stopped.
 """
 
 from __future__ import annotations
 
 import math
+import zlib
 from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 from typing import Any
@@ -65,6 +70,20 @@ def _check_image(image: Any, width: int, height: int) -> np.ndarray:
         raise ValueError(f"image must be uint8 of shape ({height}, {width}, 3) as the camera "
                          f"parameters say; got {array.dtype} {array.shape}")
     return np.ascontiguousarray(array)
+
+
+@transition_block(
+    reads={"image": "image", "previous": "int"},
+    writes={"digest": "int", "fresh": "bool"},
+    latex=r"fresh = \left(\mathrm{crc}({}^{C}I_{RGB}) \neq \mathrm{crc}_{prev}\right)",
+)
+def same_image(image: np.ndarray, previous: int) -> dict[str, object]:
+    """The image's CRC-32 (`digest`), and whether it differs from the previous image's
+    (`fresh`). Two frames of a live camera are never byte for byte the same while anything in
+    view moves or the sensor has noise; a frozen camera's are. A still, noise-free scene also
+    gives the same bytes again: such a frame carries no news either."""
+    digest = zlib.crc32(np.ascontiguousarray(image).data)
+    return {"digest": int(digest), "fresh": bool(digest != previous)}
 
 
 @transition_block(

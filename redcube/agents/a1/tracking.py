@@ -58,6 +58,7 @@ def _yaw(rotation: np.ndarray) -> float:
         "stale_s",
         "lead_s",
         "max_speed",
+        "restart_speed",
     ),
     latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
 )
@@ -82,6 +83,7 @@ def track_cube(
     stale_s: float = 0.3,
     lead_s: float = 0.01,
     max_speed: float = 0.2,
+    restart_speed: float = math.inf,
 ) -> dict[str, object]:
     """Fold a new camera measurement into the cube's track and predict its pose now + lead.
 
@@ -92,8 +94,12 @@ def track_cube(
     a track. Later ones are judged against the prediction: farther than `gate_m` is another
     cube (ignored unless the track has had nothing for `stale_s`); once the track has three
     measurements, one off by more than `outlier_m` in position or `outlier_w_m` in width is
-    a cube partly hidden by the arriving gripper, and ignored; the rest correct position,
-    width, yaw and — along the belt's known direction, filtered by `gain_v` — the speed.
+    a cube partly hidden by the arriving gripper, and ignored; before that, one that would
+    give a speed over `restart_speed` starts the track again (the first was not of a cube
+    riding the belt: a cube falling back onto it looks bigger and farther from the camera's
+    axis the higher it is, and seems to rush along as it falls); the rest correct position,
+    width, yaw and — along the belt's known direction, filtered by `gain_v` — the speed,
+    limited to `max_speed`.
     Once the gripper closes the track is coasted.
     """
     along = np.asarray(belt_direction, dtype=float)
@@ -113,6 +119,7 @@ def track_cube(
             outlier_w_m,
             stale_s,
             max_speed,
+            restart_speed,
         )
     p_next, v_next, t_next, w_next, yaw_next, n_next = state
     position = p_next + v_next * (t + lead_s - t_next)
@@ -141,17 +148,21 @@ def _fold(
     outlier_w_m: float,
     stale_s: float,
     max_speed: float,
+    restart_speed: float = math.inf,
 ) -> tuple:
     p, v, t_p, w_f, yaw_f, n = state
     measured = X_0G_meas.translation.copy()
     yaw = _yaw(X_0G_meas.rotation)
     jump = float(np.linalg.norm(measured - (p + v * (t_img - t_p))))
+    restart = (measured, np.zeros(3), t_img, w, yaw, 1)
     if n == 0 or (jump > gate_m and (t_img - t_p) > stale_s):
-        return measured, np.zeros(3), t_img, w, yaw, 1
+        return restart
     if jump > gate_m or (n >= 3 and (jump > outlier_m or abs(w - w_f) > outlier_w_m)):
         return state
     dt = t_img - t_p
     speed = float(along @ (measured - p)) / dt if dt > 0 else float(along @ v)
+    if n < 3 and abs(speed) > restart_speed:
+        return restart  # the first was not of a cube riding the belt
     speed = min(max(speed, -max_speed), max_speed)
     raw_v = speed * along
     v_next = v + gain_v * (raw_v - v) if n > 1 else raw_v
@@ -310,3 +321,30 @@ def around_the_base(
     z = max(z_min, p[2], d[2])
     waypoint = pin.SE3(X_0D.rotation, np.array([radius * math.cos(phi), radius * math.sin(phi), z]))
     return {"routed": X_0E.actInv(waypoint), "direct_next": False}
+
+
+@transition_block(
+    reads={"X_0E": "pose", "X_0W": "pose"},
+    writes={"error": "pose"},
+    params=("view_min", "view_max"),
+    latex=r"{}^{E}T_{d,c} = \begin{cases} \left({}^{0}_{E}T_c\right)^{-1}\,{}^{0}T_{W} & "
+    r"\text{over the camera's view} \\ \mathbf{1} & \text{otherwise}\end{cases}",
+)
+def clear_the_view(
+    X_0E: pin.SE3,
+    X_0W: pin.SE3,
+    view_min: tuple[float, float] = (-0.45, 0.15),
+    view_max: tuple[float, float] = (-0.03, 0.65),
+) -> dict[str, pin.SE3]:
+    """Idle's target: the waiting pose `X_0W` while the gripper is over the part of the
+    belt the camera sees (frame 0's x and y between `view_min` and `view_max`), where it
+    would hide the cubes it waits for; else where it is. The waiting pose lies in that box,
+    just downstream of the camera's view, so the gripper goes all the way there and stays.
+
+    Idle starts there (the arm's home) and after a Place over the container (outside the
+    box, so it holds still); after a Pick given up over the belt, or a cube that slipped out
+    while lifted, the gripper would otherwise hover where it was, over the cube."""
+    x, y = float(X_0E.translation[0]), float(X_0E.translation[1])
+    if view_min[0] <= x <= view_max[0] and view_min[1] <= y <= view_max[1]:
+        return {"error": X_0E.actInv(X_0W)}
+    return {"error": pin.SE3.Identity()}
