@@ -18,9 +18,10 @@
 # is still upstream of 0.70 m along the belt in W (a1 works, and swings to its container,
 # upstream of there), unless a2's fingers are already closing: so a2 never goes for the
 # cube a1 goes for, keeps its arm clear of a1's, and takes every cube a1 lets pass. The
-# patches give each agent's Pick its transitions again, with the claim added (a1) or the
-# yielding added (a2); tests check that they are agent_a1.yaml's otherwise
-# (tests/e2e/test_two_arms.py).
+# patches only add to agent_a1.yaml's Pick, item by item: a1's gets the claim as a third
+# transition; a2's motion transition gets the yielding block and its `when`, its memory
+# transition the give-up block (tests/e2e/test_two_arms.py checks that the rest is the
+# reference's).
 redcube: 1
 name: two_arms
 description: >
@@ -110,68 +111,15 @@ agents:
           behaviours:
             Pick:
               transitions:
-                - target: y_e
-                  blocks:
-                    - call: redcube.agents.a1.grasp:predict_gripper
-                      label: gripper pose now
-                      extension: compensates the effector's one-step report delay
-                      in: {X_0E: x_e.T_0E_c}
-                    - call: redcube.agents.a1.tracking:track_cube
-                      label: track the cube, predict it
-                      extension: velocity estimate and prediction, see track_p
-                      in: {X_0C: T_0_C, X_CG: x_r.T_CG_c, t_img: x_r.t_img, w: x_r.w, p: track_p, v: track_v,
-                           t_p: track_t, w_f: track_w, yaw_f: track_yaw, n: track_n}
-                      params: {belt_direction: [1, 0, 0], gain_v: 0.3, gate_m: 0.03, outlier_m: 0.0025,
-                               outlier_w_m: 0.002, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2}
-                    - call: redcube.agents.a1.control:object_in_gripper
-                      label: object in the gripper frame
-                      in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}
-                    - call: redcube.agents.a1.tracking:pose_error_mod90
-                      label: error
-                      extension: a cube can be grasped at four yaws; the nearest is taken
-                      in: {X_current: X_EG, X_desired: T_EG_d}
-                    - call: redcube.agents.a1.tracking:approach_from_above
-                      label: approach from above
-                      extension: the fingers come down only once over the cube, so they hit neither cube nor belt
-                      in: {X_0E: X_0E_hat}
-                      params: {hover_m: 0.10, slope: 2.0, yaw_slope_m_per_rad: 0.2}
-                    - call: redcube.agents.a1.tracking:around_the_base
-                      label: round the base
-                      extension: long moves go round the base, away from the singular axis
-                      in: {X_0E: X_0E_hat, direct: aligned}
-                      params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
-                    - call: redcube.agents.a1.tracking:tracking_regulator
-                      label: regulator R
-                      extension: R for a moving target; 'arrived' stands for the seed's zero motion
-                      in: {error: routed, v: v_next, X_0E: X_0E_hat, aligned: direct_next}
-                      params: {period_s: 0.01, max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002,
-                               tolerance_rad: 0.035, gain: 0.6}
-                    - call: redcube.agents.a1.grasp:grip
-                      label: gripper
-                      in: {w: w_next}
-                  set: &command {T_E_dpc: motion, n_d: n_d, w_e: w_e}
-                - target: memory
-                  blocks:
-                    - &pick_status
-                      call: redcube.agents.a1.grasp:pick_status
-                      label: status
-                      in: {closing: closing_next, w_c: x_e.w_c, w: w_next, t_p: t_p_next, n: n_next}
-                      params: {stall_m: 0.0003, empty_m: 0.002, lost_after_s: 1.0, x_max: 0.40}
-                    - &remember
-                      call: redcube.agents.a1.grasp:remember
-                      label: command in flight
-                  set: {STATUS: STATUS, w_p: w_e, give_up: give_up, closing: closing_after, releasing: {value: false},
-                        track_p: p_next, track_v: v_next, track_t: t_p_next, track_w: w_next, track_yaw: yaw_next,
-                        track_n: n_after,
-                        w_c_prev: x_e.w_c, u_prev: u}
-                - target: y_k
-                  extension: *why
-                  blocks:
-                    - call: redcube.agents.a1.coordination:claim_in_world
-                      label: the claim, in W
-                      in: {p: p_next, v: v_next, t_p: t_p_next}
-                      params: {T_W_0: identity}
-                  set: {p: p_W, v: v_W, t_p: t_W, t_sent: t_sent}
+                append:
+                  - target: y_k
+                    extension: *why
+                    blocks:
+                      - call: redcube.agents.a1.coordination:claim_in_world
+                        label: the claim, in W
+                        in: {p: p_next, v: v_next, t_p: t_p_next}
+                        params: {T_W_0: identity}
+                    set: {p: p_W, v: v_W, t_p: t_W, t_sent: t_sent}
   a2:
     instance_of: picker
     meaning: the downstream picker; leaves a1's claimed cube alone and takes what passes
@@ -192,63 +140,22 @@ agents:
           behaviours:
             Pick:
               transitions:
-                - target: y_e
+                0:
                   when: not yielded
                   extension: *why
                   blocks:
-                    - call: redcube.agents.a1.grasp:predict_gripper
-                      label: gripper pose now
-                      extension: compensates the effector's one-step report delay
-                      in: {X_0E: x_e.T_0E_c}
-                    - call: redcube.agents.a1.tracking:track_cube
-                      label: track the cube, predict it
-                      extension: velocity estimate and prediction, see track_p
-                      in: {X_0C: T_0_C, X_CG: x_r.T_CG_c, t_img: x_r.t_img, w: x_r.w, p: track_p, v: track_v,
-                           t_p: track_t, w_f: track_w, yaw_f: track_yaw, n: track_n}
-                      params: {belt_direction: [1, 0, 0], gain_v: 0.3, gate_m: 0.03, outlier_m: 0.0025,
-                               outlier_w_m: 0.002, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2}
-                    - call: redcube.agents.a1.control:object_in_gripper
-                      label: object in the gripper frame
-                      in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}
-                    - call: redcube.agents.a1.tracking:pose_error_mod90
-                      label: error
-                      extension: a cube can be grasped at four yaws; the nearest is taken
-                      in: {X_current: X_EG, X_desired: T_EG_d}
-                    - call: redcube.agents.a1.tracking:approach_from_above
-                      label: approach from above
-                      extension: the fingers come down only once over the cube, so they hit neither cube nor belt
-                      in: {X_0E: X_0E_hat}
-                      params: {hover_m: 0.10, slope: 2.0, yaw_slope_m_per_rad: 0.2}
-                    - call: redcube.agents.a1.tracking:around_the_base
-                      label: round the base
-                      extension: long moves go round the base, away from the singular axis
-                      in: {X_0E: X_0E_hat, direct: aligned}
-                      params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
-                    - call: redcube.agents.a1.tracking:tracking_regulator
-                      label: regulator R
-                      extension: R for a moving target; 'arrived' stands for the seed's zero motion
-                      in: {error: routed, v: v_next, X_0E: X_0E_hat, aligned: direct_next}
-                      params: {period_s: 0.01, max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002,
-                               tolerance_rad: 0.035, gain: 0.6}
-                    - call: redcube.agents.a1.grasp:grip
-                      label: gripper
-                      in: {w: w_next}
-                    - call: redcube.agents.a1.coordination:yield_to_claim
-                      label: leave a1's cube and part of the belt
-                      extension: *why
-                      in: {closing: closing_next, p_k: x_k.p, v_k: x_k.v, t_k: x_k.t_p, t_sent: x_k.t_sent}
-                      params: {T_W_0: {xyz: [0.9, 0.0, 0.0], rpy: [0, 0, 0]}, belt_direction: [1, 0, 0],
-                               clearance_m: 0.40, hold_s: 2.0, region_start_m: 0.70}
-                  set: *command
-                - target: memory
+                    append:
+                      - call: redcube.agents.a1.coordination:yield_to_claim
+                        label: leave a1's cube and part of the belt
+                        extension: *why
+                        in: {closing: closing_next, p_k: x_k.p, v_k: x_k.v, t_k: x_k.t_p, t_sent: x_k.t_sent}
+                        params: {T_W_0: {xyz: [0.9, 0.0, 0.0], rpy: [0, 0, 0]}, belt_direction: [1, 0, 0],
+                                 clearance_m: 0.40, hold_s: 2.0, region_start_m: 0.70}
+                1:
                   blocks:
-                    - *pick_status
-                    - call: redcube.agents.a1.coordination:give_up_yielded
-                      label: give a yielded cube up
-                      extension: *why
-                      in: {give_up: give_up, closing: closing_after, n: n_after}
-                    - *remember
-                  set: {STATUS: STATUS, w_p: w_e, give_up: give_up_k, closing: closing_k, releasing: {value: false},
-                        track_p: p_next, track_v: v_next, track_t: t_p_next, track_w: w_next, track_yaw: yaw_next,
-                        track_n: n_k,
-                        w_c_prev: x_e.w_c, u_prev: u}
+                    append:
+                      - call: redcube.agents.a1.coordination:give_up_yielded
+                        label: give a yielded cube up
+                        extension: *why
+                        in: {give_up: give_up, closing: closing_after, n: n_after}
+                  set: {give_up: give_up_k, closing: closing_k, track_n: n_k}

@@ -815,7 +815,8 @@ class _Expander:
                 self.move(result[old], out + (old,), out + (new,))
         for n, item in enumerate(patch.get("append") or []):
             here = rel + ("append", n)
-            changes.append((".".join(str(p) for p in here), "added"))
+            # said as the item's index in the patched list, as a designer reads the body
+            changes.append((".".join(str(p) for p in rel + (len(kept),)), "added"))
             kept.append(self.copy(copy.deepcopy(item), src, here, out + (len(kept),), ""))
         return kept
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import json
 
 import yaml
@@ -44,27 +43,41 @@ def test_both_agents_are_the_reference_design_bound_to_their_own_devices() -> No
             )
 
 
+def _blocks(transition) -> list[tuple]:
+    return [(b.call, repr(dict(b.params)), repr(dict(b.inputs))) for b in transition.blocks]
+
+
 def test_the_patched_picks_are_the_reference_s_with_only_the_coordination_added() -> None:
-    """The patches give Pick its transitions again: they must stay agent_a1.yaml's."""
-    reference = _pick(yaml.safe_load((SPECS / "agent_a1.yaml").read_text()))["transitions"]
-    two = yaml.safe_load(TWO.read_text())
-    a1 = two["agents"]["a1"]["patch"]["subsystems"]["c1"]["behaviours"]["Pick"]["transitions"]
-    a2 = two["agents"]["a2"]["patch"]["subsystems"]["c1"]["behaviours"]["Pick"]["transitions"]
-    assert a1[:2] == reference and len(a1) == 3 and a1[2]["target"] == "y_k"
-    assert len(a2) == 2
-    motion = copy.deepcopy(a2[0])
-    assert motion.pop("when") == "not yielded" and motion.pop("extension")
-    added = motion["blocks"].pop()
-    assert added["call"] == "redcube.agents.a1.coordination:yield_to_claim"
-    assert motion == reference[0]
-    memory = copy.deepcopy(a2[1])
-    added = memory["blocks"].pop(1)
-    assert added["call"] == "redcube.agents.a1.coordination:give_up_yielded"
-    renamed = {"give_up": "give_up_k", "closing": "closing_k", "track_n": "n_k"}
-    for key, value in renamed.items():
-        assert memory["set"][key] == value
-        memory["set"][key] = reference[1]["set"][key]
-    assert memory == reference[1]
+    """The patches add to Pick, item by item; what they do not add is agent_a1.yaml's."""
+    reference = load_spec(SPECS / "agent_a1.yaml").agents["a1"].subsystems["c1"]
+    system = load_spec(TWO)
+    ref = {tr.target: tr for tr in reference.behaviours["Pick"].transitions}
+    for agent, added, renamed in (
+        ("a1", {"y_k": ["claim_in_world"]}, {}),
+        (
+            "a2",
+            {"y_e": ["yield_to_claim"], "memory": ["give_up_yielded"]},
+            {"give_up": "give_up_k", "closing": "closing_k", "track_n": "n_k"},
+        ),
+    ):
+        c1 = system.agents[agent].subsystems["c1"]
+        assert set(c1.behaviours) == set(reference.behaviours)
+        pick = {tr.target: tr for tr in c1.behaviours["Pick"].transitions}
+        assert set(pick) == set(ref) | set(added)
+        for target, tr in pick.items():
+            new = [b.call.split(":")[1] for b in tr.blocks[len(ref.get(target, tr).blocks) :]]
+            if target not in ref:
+                assert [b.call.split(":")[1] for b in tr.blocks] == added[target]
+                continue
+            assert _blocks(tr)[: len(ref[target].blocks)] == _blocks(ref[target])
+            assert new == added.get(target, [])
+            expected = {k: repr(v) for k, v in ref[target].assigns.items()}
+            got = {k: repr(v) for k, v in tr.assigns.items()}
+            for key in renamed if target == "memory" else ():
+                assert renamed[key] in got.pop(key)
+                expected.pop(key)
+            assert got == expected
+        assert pick["y_e"].when_text == ("not yielded" if agent == "a2" else None)
 
 
 def test_a_short_two_arm_run_reports_both_arms(tmp_path) -> None:
@@ -96,4 +109,5 @@ def test_the_diagram_and_the_description_show_both_agents_and_their_link(tmp_pat
     text = out.read_text()
     assert "1 inter-agent buffer" in text
     assert "`a2`: an instance of the agent template `picker`" in text
-    assert "`subsystems.c1.behaviours.Pick.transitions` (replaced)" in text
+    assert "`subsystems.c1.behaviours.Pick.transitions.2` (added)" in text
+    assert "`subsystems.c1.behaviours.Pick.transitions.0.blocks.8` (added)" in text

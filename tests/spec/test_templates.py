@@ -552,8 +552,8 @@ def test_a_patch_merges_into_list_items_and_appends(tmp_path: Path) -> None:
     assert doc.instances[1].patched == (
         ("subsystems.c.memory.m", "added"),
         ("subsystems.c.behaviours.Count.transitions.0.set.n.value", "replaced"),
-        ("subsystems.c.behaviours.Count.transitions.append.0", "added"),
-        ("subsystems.c.behaviours.Stop.transitions.append.0", "added"),
+        ("subsystems.c.behaviours.Count.transitions.1", "added"),
+        ("subsystems.c.behaviours.Stop.transitions.2", "added"),
     )
     # removing an item moves the next one up, with its places
     removed = LISTS.replace("                append: [{target: memory, set: {m: {value: 0}}}]",
