@@ -72,9 +72,9 @@ class Twins:
     def __getattr__(self, name: str) -> Any:
         return getattr(self.cells[0], name)
 
-    def apply_effector(self, m_dp: np.ndarray, w_e: float) -> None:
+    def apply_effector(self, m_dp: np.ndarray, w_e: float, arm: str | None = None) -> None:
         for cell in self.cells:
-            cell.apply_effector(m_dp, w_e)
+            cell.apply_effector(m_dp, w_e, arm)
 
     def step(self) -> None:
         for cell in self.cells:
