@@ -32,7 +32,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
+from profiling import profiled
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "specs" / "agent_a1.yaml"
@@ -101,27 +101,9 @@ def _differences(a: dict, b: dict) -> list[str]:
 
 
 def breakdown(seconds: float | None) -> tuple[float, dict[str, float]]:
-    """Milliseconds per simulated second of each part of a composited run (wall clock:
-    the interpreter times steps with it), profiled from the first progress report on."""
-    from redcube.plant.cell import StepProfile
-
-    seen: dict[str, Any] = {}
-
-    def progress(t_ms: int, interp: Any) -> None:
-        if "cell" not in seen:
-            seen["cell"], seen["interp"], seen["t0"] = interp.plant.cell, interp, t_ms
-            seen["w0"] = time.perf_counter()
-            interp.plant.cell.profile = StepProfile()
-
-    run = end_to_end("composited", seconds, progress=progress)
-    wall = time.perf_counter() - seen["w0"]
-    sim = run["sim"] - seen["t0"] / 1000
-    parts = {f"plant {k}": v for k, v in seen["cell"].profile.seconds.items()}
-    for name, times in seen["interp"].times.items():
-        ns = np.frombuffer(times.ns, dtype=np.int64)
-        parts[f"subsystem {name}"] = float(ns[int(seen["t0"] // times.period_ms) :].sum()) / 1e9
-    parts["rest (interpreter, plant contract, checks)"] = wall - sum(parts.values())
-    return sim, {k: v / sim * 1e3 for k, v in parts.items()}
+    """Milliseconds per simulated second of each part of a composited run."""
+    sim, parts, _ = profiled(lambda progress: end_to_end("composited", seconds, progress=progress))
+    return sim, parts
 
 
 def main() -> None:

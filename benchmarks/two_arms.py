@@ -24,7 +24,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
+from profiling import profiled
 
 ROOT = Path(__file__).resolve().parent.parent
 ONE = ROOT / "specs" / "agent_a1.yaml"
@@ -46,27 +46,9 @@ def run(spec: Path, seconds: float, seed: int, progress: Any = None) -> dict:
 
 
 def breakdown(spec: Path, seconds: float, seed: int) -> tuple[float, dict[str, float], dict]:
-    """Milliseconds per simulated second of each part of a run (wall clock: the
-    interpreter times steps with it), profiled from the first progress report on."""
-    from redcube.plant.cell import StepProfile
-
-    seen: dict[str, Any] = {}
-
-    def progress(t_ms: int, interp: Any) -> None:
-        if "cell" not in seen:
-            seen["cell"], seen["interp"], seen["t0"] = interp.plant.cell, interp, t_ms
-            seen["w0"] = time.perf_counter()
-            interp.plant.cell.profile = StepProfile()
-
-    result = run(spec, seconds, seed, progress=progress)
-    wall = time.perf_counter() - seen["w0"]
-    sim = result["sim"] - seen["t0"] / 1000
-    parts = {f"plant {k}": v for k, v in seen["cell"].profile.seconds.items()}
-    for name, times in seen["interp"].times.items():
-        ns = np.frombuffer(times.ns, dtype=np.int64)
-        parts[f"subsystem {name}"] = float(ns[int(seen["t0"] // times.period_ms) :].sum()) / 1e9
-    parts["rest (interpreter, plant contract, checks)"] = wall - sum(parts.values())
-    return sim, {k: v / sim * 1e3 for k, v in parts.items()}, result["report"]
+    """Milliseconds per simulated second of each part of a run, and its report."""
+    sim, parts, result = profiled(lambda progress: run(spec, seconds, seed, progress=progress))
+    return sim, parts, result["report"]
 
 
 def _mmm(values: list[float], fmt: str = ".2f") -> str:
