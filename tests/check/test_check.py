@@ -35,7 +35,9 @@ CORPUS = [
     (BROKEN, "never", "controller in Cycle and new(controller.x_b)", 60, 60, "violated"),
     (A1, "never", "STATUS == BUSY and c1 in Pick", 4, 60, "holds"),
     (A1, "never", "c1 in Place and STATUS == FREE", 4, 60, "holds"),
-    (A1, "never", "e1_1 in Move and e1_1.steps > e1_1.x_c.n_d", 12, 120, "holds"),
+    # Since c1's Idle sends a command only on a new gripper pose, this one holds for every
+    # run of the bounded depth but is no longer k-inductive (not for k up to 24, measured)
+    (A1, "never", "e1_1 in Move and e1_1.steps > e1_1.x_c.n_d", 12, 120, "bounded"),
     (PIGEONS, "never", PIGEONHOLE, 4, 1, "unknown"),
 ]
 

@@ -194,7 +194,14 @@ def test_a1_status_changes_only_through_the_grasp_and_release_branches(events):
         command = result.writes["y_e"]
         if result.behaviour == "Idle":
             assert result.steps == 1 and result.ended
-            assert np.array_equal(command["T_E_dpc"].homogeneous, np.eye(4))
+            assert command["w_e"] == MEM["w_max"]  # the fingers open
+            x, y = X_0E.translation[:2]
+            if not (-0.45 <= x <= -0.03 and 0.15 <= y <= 0.65):  # outside the camera's view
+                assert np.array_equal(command["T_E_dpc"].homogeneous, np.eye(4))  # hold still
+            else:  # over the view: towards the waiting pose, never away from it
+                gap = np.linalg.norm((X_0E.inverse() * MEM["T_0_W"]).translation)
+                moved = X_0E * command["T_E_dpc"]
+                assert np.linalg.norm((moved.inverse() * MEM["T_0_W"]).translation) < gap + 1e-9
         if before == "FREE" and after == "BUSY":
             assert result.behaviour == "Pick" and command["w_e"] < MEM["w_max"]  # the grasp branch
         if before == "BUSY" and after == "FREE":
