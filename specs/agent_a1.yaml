@@ -459,9 +459,17 @@ agents:
             transitions:
               - target: y_E
                 blocks:
+                  - call: redcube.agents.a1.effector:bounded_lag
+                    label: start within reach of the arm
+                    extension: >-
+                      c1 plans from the measured pose; while the arm is held back, its motions
+                      would pile up in the commanded joint positions, which ran 0.3 m from the
+                      arm and wound its shoulder to the joint limit
+                    in: {m: x_E.m_c}
+                    params: {gear_ratios: *gear_ratios, max_lag_rad: 0.15}
                   - call: redcube.agents.a1.effector:inverse_kinematics_step
                     label: share of the motion, inverse kinematics
-                    in: {motion: x_c.T_E_dpc, n_d: x_c.n_d}
+                    in: {motion: x_c.T_E_dpc, n_d: x_c.n_d, theta_p: theta_s}
                     params: {iterations: 2, one_step_error: 0.005, damping: 1.0e-9}
                   - call: redcube.agents.a1.effector:joints_to_motors
                     label: joint to motor conversion
@@ -552,6 +560,11 @@ agents:
                 blocks:
                   - call: redcube.agents.a1.receptor:measure_red_cube
                     label: red cube pose and width from the image
+                    extension: >-
+                      a red cube whose centre lies farther than belt_half_width from the belt's
+                      centre line (through belt_centre along belt_direction) is past the belt's
+                      edge and not reported: it rides no belt, and reaching for it took the arm
+                      to the end of its reach, where its shoulder wound to the joint limit
                     in: {image: x_R.image}
                     params:
                       width: 640
@@ -561,6 +574,8 @@ agents:
                       T_0_C: *T_0_C
                       belt_height: 0.10
                       belt_direction: [1, 0, 0]
+                      belt_centre: [-0.10, 0.40]
+                      belt_half_width: 0.12
                 set: {T_CG_c: T_CG, w: w, t_img: t}
 
 # Safety properties of the design, decided by `redcube check` (docs/properties.md).

@@ -96,3 +96,14 @@ def test_gearing_both_ways():
 
 def test_hold_is_no_motion():
     assert not effector.hold()["m_dp"].any() and effector.hold()["m_dp"].shape == (6,)
+
+
+def test_the_commanded_joints_stay_within_max_lag_of_the_measured_ones():
+    gears = [100.0] * 6
+    measured = HOME.copy()
+    following = HOME + np.array([0.05, -0.02, 0.0, 0.1, -0.14, 0.0])
+    out = effector.bounded_lag(following, measured * 100.0, gears, max_lag_rad=0.15)["theta_s"]
+    np.testing.assert_allclose(out, following)  # an arm that follows: the command as it is
+    ran_away = HOME + np.array([0.0, 0.4, -1.0, 1.3, 0.0, -0.2])
+    out = effector.bounded_lag(ran_away, measured * 100.0, gears, max_lag_rad=0.15)["theta_s"]
+    np.testing.assert_allclose(out, HOME + np.array([0.0, 0.15, -0.15, 0.15, 0.0, -0.15]))

@@ -93,6 +93,7 @@ def test_defaults_are_the_cells_camera_and_belt() -> None:
     assert np.allclose(X_0C.translation, cam.pose.xyz)
     assert np.allclose(X_0C.rotation, cam.pose.rotation())
     assert params["belt_height"] == config.belt.pose.xyz[2]
+    assert np.allclose(params["belt_centre"], config.belt.pose.xyz[:2])
     yaw = config.belt.pose.rpy[2]
     assert np.allclose(params["belt_direction"], [math.cos(yaw), math.sin(yaw), 0.0])
 
@@ -216,6 +217,20 @@ def test_the_downstream_cube_is_reported(scene) -> None:
     image = scene.render([upstream, downstream])
     check_measures(scene, downstream, measure_red_cube(image))
     check_measures(scene, upstream, measure_red_cube(image, belt_direction=[-1.0, 0.0, 0.0]))
+
+
+def test_a_cube_past_the_belts_edge_is_not_reported(scene) -> None:
+    """The cell's belt is 0.24 m wide about y = 0.40: a cube centred 0.15 m off that line
+    lies beside the belt, however far downstream; the one on the belt is reported."""
+    on_belt, beside = Cube(0.045, -0.31, 0.44, 10.0), Cube(0.045, -0.18, BELT_Y + 0.15, 0.0)
+    image = scene.render([on_belt, beside])
+    check_measures(scene, beside, measure_red_cube(image))  # no belt width: the downstream one
+    belt = {"belt_centre": [-0.10, BELT_Y], "belt_half_width": 0.12}
+    check_measures(scene, on_belt, measure_red_cube(image, **belt))
+    assert not measure_red_cube(scene.render([beside]), **belt)["found"]
+    other_side = Cube(0.045, -0.25, BELT_Y - 0.15, 0.0)
+    assert measure_red_cube(scene.render([other_side]))["found"]
+    assert not measure_red_cube(scene.render([other_side]), **belt)["found"]
 
 
 # -- geometry helpers --------------------------------------------------------------------------

@@ -47,6 +47,32 @@ def forward_kinematics(theta: np.ndarray, urdf: str | None = None) -> dict[str, 
 
 
 @transition_block(
+    reads={"theta_p": "vector[6]", "m": "vector[6]"},
+    writes={"theta_s": "vector[6]"},
+    params=("gear_ratios", "max_lag_rad"),
+    latex=r"\Theta_s = G^{-1} m_c + \mathrm{clip}\left(\Theta_p - G^{-1} m_c,\ "
+    r"\pm\Delta\Theta_{max}\right)",
+)
+def bounded_lag(
+    theta_p: np.ndarray, m: np.ndarray, gear_ratios: list[float], max_lag_rad: float = 0.15
+) -> dict[str, np.ndarray]:
+    """Where the step's motion starts: the commanded joint positions Θ_p, but no farther than
+    `max_lag_rad` from the measured ones (motor positions m_c over the gear ratios), joint by
+    joint.
+
+    c1 plans each relative motion from the measured gripper pose; the effector adds it to Θ_p.
+    While the arm follows, the two differ by the servos' lag. When the gripper is held back
+    (pressing on a cube or the belt), c1 asks again and again for the motion that has not
+    happened, and Θ_p would run away from the arm — by half a metre and a half-turn of the
+    wrist in 0.6 s on a dense belt — until the arm, freed, jumps to it. Bounding the lag
+    bounds that.
+    """
+    measured = np.asarray(m, dtype=float) / _gears(gear_ratios)
+    lag = np.clip(np.asarray(theta_p, dtype=float) - measured, -max_lag_rad, max_lag_rad)
+    return {"theta_s": measured + lag}
+
+
+@transition_block(
     reads={"motion": "pose", "n_d": "int", "theta_p": "vector[6]"},
     writes={"theta_d": "vector[6]"},
     params=("iterations", "one_step_error", "damping", "urdf"),

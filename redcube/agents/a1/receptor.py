@@ -91,7 +91,7 @@ def same_image(image: np.ndarray, previous: int) -> dict[str, object]:
     writes={"found": "bool", "T_CG": "pose", "w": "float"},
     params=("width", "height", "fov_deg", "principal_offset_px", "T_0_C", "belt_height",
             "belt_direction", "hue_max_low", "hue_min_high", "s_min", "v_min", "top_ratio",
-            "min_area_px", "border_margin_px", "size_range_m"),
+            "min_area_px", "border_margin_px", "size_range_m", "belt_centre", "belt_half_width"),
     latex=r"\left({}^{C}_{G}T_c,\ w\right) = \mathcal{V}\left({}^{C}I_{RGB};\ "
           r"{}^{0}T_{C},\ z_{belt}\right)",
 )
@@ -112,6 +112,8 @@ def measure_red_cube(
     min_area_px: float = 150.0,
     border_margin_px: int = 2,
     size_range_m: Sequence[float] = (0.01, 0.08),
+    belt_centre: Sequence[float] = (-0.10, 0.40),
+    belt_half_width: float = math.inf,
 ) -> dict[str, Any]:
     """The red cube the arm should take next: its pose in the camera frame and its width.
 
@@ -126,7 +128,11 @@ def measure_red_cube(
     [0, `hue_max_low`] or [`hue_min_high`, 180], S >= `s_min`, V >= `v_min` (OpenCV
     scale). Top face: pixels at least `top_ratio` times the blob's bright level. Blobs
     under `min_area_px` (full-size pixels), within `border_margin_px` of the border, or
-    giving a width outside `size_range_m` (m) are not cubes to report.
+    giving a width outside `size_range_m` (m) are not cubes to report, nor is a cube whose
+    centre lies farther than `belt_half_width` (m) from the belt's centre line (through
+    `belt_centre`, x and y in frame 0, along `belt_direction`): its centre is past the belt's
+    edge, so it does not ride the belt (it fell off, or lies beside it), and reaching for it
+    can take the arm to the end of its reach.
     """
     frame = _check_image(image, width, height)
     X_0C = camera_pose(T_0_C)
@@ -135,11 +141,20 @@ def measure_red_cube(
     red = RedRange(hue_max_low, hue_min_high, s_min, v_min)
     cubes = red_cubes(frame, camera, red, belt_height, top_ratio, min_area_px,
                       border_margin_px, (float(size_range_m[0]), float(size_range_m[1])))
+    direction = np.asarray(belt_direction, dtype=float)[:2]
+    direction = direction / np.linalg.norm(direction)
+    cubes = [cube for cube in cubes
+             if _off_centre_line(cube[0][:2], belt_centre, direction) <= belt_half_width]
     if not cubes:
         return {"found": False, "T_CG": pin.SE3.Identity(), "w": 0.0}
-    direction = np.asarray(belt_direction, dtype=float)[:2]
     centre, yaw, size = max(cubes, key=lambda cube: float(direction @ cube[0][:2]))
     return {"found": True, "T_CG": cube_pose_in_camera(X_0C, centre, yaw), "w": size}
+
+
+def _off_centre_line(xy: np.ndarray, centre: Sequence[float], direction: np.ndarray) -> float:
+    """Distance (m) of the point `xy` from the line through `centre` along unit `direction`."""
+    dx, dy = float(xy[0]) - float(centre[0]), float(xy[1]) - float(centre[1])
+    return abs(direction[0] * dy - direction[1] * dx)
 
 
 def red_cubes(
