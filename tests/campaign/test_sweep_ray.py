@@ -78,9 +78,10 @@ def test_ray_gives_the_summary_of_the_local_backend(tmp_path):
 def test_ray_records_failures_crashes_and_timeouts_as_failed_jobs(tmp_path):
     code, text = sweep(
         str(FAULTY), "--grid", "c.Act.act.mode=ok,raise,exit,sleep", "--duration", "1",
-        "--job-timeout", "20", "--backend", "ray", "--jobs", "2", "--out", str(tmp_path / "c"),
+        "--job-timeout", "90", "--backend", "ray", "--jobs", "2", "--out", str(tmp_path / "c"),
         "--no-plots",
     )  # fmt: skip
+    # 90 s: a Ray worker's start on a machine whose cores other work shares took over 20 s
     assert code == 3, text
     outcomes = {r["variant"]: r["outcome"] for r in table(tmp_path / "c")}
     assert outcomes == {

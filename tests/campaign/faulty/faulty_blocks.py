@@ -16,7 +16,7 @@ def act(n: int, mode: str = "ok") -> dict[str, int]:
     if mode == "exit" and n >= 3:
         os._exit(3)
     if mode == "sleep":
-        time.sleep(120)
+        time.sleep(600)  # past every --job-timeout the tests give
     if mode == "slow":
         time.sleep(0.05)
     return {"next": n + 1}
