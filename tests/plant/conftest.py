@@ -12,20 +12,6 @@ from redcube.plant import CellConfig, ConveyorCell, Scenario
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-RED = {"name": "red", "rgb": [0.85, 0.10, 0.10], "target": True}
-
-
-def one_cube_scenario(size: float, speed: float = 0.05, **cubes: Any) -> Scenario:
-    """A scenario that spawns exactly one red cube of the given size at t = 0."""
-    spec = {"sizes_m": [size], "colors": [RED], **cubes}
-    return Scenario.model_validate(
-        {
-            "duration_s": 0.5,
-            "belt": {"speed_mps": {"profile": "constant", "value": speed}},
-            "cubes": spec,
-        }
-    )
-
 
 @pytest.fixture
 def make_cell():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 import pytest
-from conftest import one_cube_scenario
+from cell_scenarios import one_cube_scenario
 from scripted import Servo, approach, pick_and_place, yaw_rotation
 
 from redcube.plant import CellConfig, ConveyorCell, Scenario

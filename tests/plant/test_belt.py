@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import RED
+from cell_scenarios import RED
 from hypothesis import given, settings
 from hypothesis import strategies as st
 

@@ -23,7 +23,7 @@ import cv2
 import numpy as np
 import pybullet as p
 import pytest
-from conftest import RED
+from cell_scenarios import RED
 from scripted import Servo, _go, _grip_yaw, approach, yaw_rotation
 
 from redcube.agents.a1.receptor import measure_red_cube

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from conftest import RED, one_cube_scenario
+from cell_scenarios import RED, one_cube_scenario
 from scripted import pick_and_place
 
 from redcube.plant import Scenario

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pybullet as p
-from conftest import one_cube_scenario
+from cell_scenarios import one_cube_scenario
 from scripted import Servo, approach, yaw_rotation
 
 from redcube.plant import Scenario

@@ -1,0 +1,22 @@
+"""Scenario builders the plant tests share (a module of its own name: `from conftest import`
+finds whichever conftest.py another folder's tests imported first)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from redcube.plant import Scenario
+
+RED = {"name": "red", "rgb": [0.85, 0.10, 0.10], "target": True}
+
+
+def one_cube_scenario(size: float, speed: float = 0.05, **cubes: Any) -> Scenario:
+    """A scenario that spawns exactly one red cube of the given size at t = 0."""
+    spec = {"sizes_m": [size], "colors": [RED], **cubes}
+    return Scenario.model_validate(
+        {
+            "duration_s": 0.5,
+            "belt": {"speed_mps": {"profile": "constant", "value": speed}},
+            "cubes": spec,
+        }
+    )
