@@ -20,3 +20,16 @@ def one_cube_scenario(size: float, speed: float = 0.05, **cubes: Any) -> Scenari
             "cubes": spec,
         }
     )
+
+
+class SpeedSchedule:
+    """A belt drive given step by step: each step takes the next speed, then the last one
+    stays (a belt that slows, stops and starts again as the list says)."""
+
+    def __init__(self, speeds: list[float]) -> None:
+        self.speeds = list(speeds)
+        self.value = self.speeds[0]
+
+    def advance(self, dt: float) -> float:
+        self.value = self.speeds.pop(0) if self.speeds else self.value
+        return self.value

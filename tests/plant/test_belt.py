@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from cell_scenarios import RED
+from cell_scenarios import RED, SpeedSchedule
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -52,18 +52,6 @@ def test_cube_speed_error_below_0_03_mm_per_s_through_a_speed_change(
     assert np.ptp(positions[:, 2]) < 0.5e-3  # no rocking
 
 
-class _Schedule:
-    """A belt drive that stops, starts and reverses nothing: speeds given step by step."""
-
-    def __init__(self, speeds: list[float]) -> None:
-        self.speeds = speeds
-        self.value = speeds[0]
-
-    def advance(self, dt: float) -> float:
-        self.value = self.speeds.pop(0) if self.speeds else self.value
-        return self.value
-
-
 @pytest.mark.parametrize("carrier", ["box", "slats"])
 def test_cubes_stop_and_start_with_the_belt(make_cell, carrier) -> None:
     scenario = Scenario.model_validate(
@@ -73,7 +61,7 @@ def test_cubes_stop_and_start_with_the_belt(make_cell, carrier) -> None:
     for _ in range(200):
         cell.step()
     ramp = list(np.linspace(cell.belt_speed, 0.0, 300))
-    cell.speed = _Schedule([*ramp, *[0.0] * 700, *np.linspace(0.0, 0.08, 400), *[0.08] * 600])
+    cell.speed = SpeedSchedule([*ramp, *[0.0] * 700, *np.linspace(0.0, 0.08, 400), *[0.08] * 600])
     cell.belt.set_speed(cell.speed.value)
     speeds, positions = [], []
     for _ in range(2000):

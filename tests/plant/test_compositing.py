@@ -23,7 +23,7 @@ import cv2
 import numpy as np
 import pybullet as p
 import pytest
-from cell_scenarios import RED
+from cell_scenarios import RED, SpeedSchedule
 from scripted import Servo, _go, _grip_yaw, approach, yaw_rotation
 
 from redcube.agents.a1.receptor import measure_red_cube
@@ -271,18 +271,6 @@ CONTAINER_VIEW = {"xyz": (0.30, 0.40, 0.75), "rpy": (math.pi, 0.45, math.pi / 2)
 the belt's end (where slats leave and come back) and the arm's base are in view."""
 
 
-class _Stopping:
-    """A belt drive that slows down, stands still, then starts again."""
-
-    def __init__(self, speeds: list[float]) -> None:
-        self.speeds = speeds
-        self.value = speeds[0]
-
-    def advance(self, dt: float) -> float:
-        self.value = self.speeds.pop(0) if self.speeds else self.value
-        return self.value
-
-
 def test_a_cube_falling_into_the_container_on_a_stopping_belt_odd_image_size(make_cell):
     """A pose that sees the container, an image of 333 x 250, a cube dropped into the
     container from above (in the air, then behind its walls), the belt stopping."""
@@ -297,7 +285,7 @@ def test_a_cube_falling_into_the_container_on_a_stopping_belt_odd_image_size(mak
     assert cells[0].camera.render_mode == "composited"
     speeds = [*np.linspace(0.08, 0.0, 200), *[0.0] * 600, *np.linspace(0.0, 0.06, 300)]
     for cell in cells:
-        cell.speed = _Stopping(list(speeds))
+        cell.speed = SpeedSchedule(list(speeds))
         for _ in range(100):
             cell.step()
         body = cell.scorer.body_of(0)
