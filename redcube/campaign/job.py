@@ -62,7 +62,7 @@ def run_job(job: Job) -> dict[str, Any]:
     facts: tuple[str, ...] = ()
     try:
         system, build_s = _system(job)
-        facts = system.facts
+        facts = tuple(str(f) for f in system.facts)
         scenario = None if job.scenario_file is None else Path(job.scenario_file)
         with scenario_file(system, scenario, job.scenario_overrides) as path:
             options = RunOptions(

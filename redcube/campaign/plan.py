@@ -295,7 +295,8 @@ def make_plan(request: CampaignRequest) -> Plan:
             continue
         plan.systems[variant.label] = system
         plan.checks[variant.label] = result
-        checked.append(Variant(variant.label, variant.overrides, variant.assignment, system.facts))
+        facts = tuple(str(f) for f in system.facts)
+        checked.append(Variant(variant.label, variant.overrides, variant.assignment, facts))
         for scenario in scenarios:
             problems += _check_scenario(system, scenario, variant)
     if problems:

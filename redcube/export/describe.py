@@ -160,7 +160,7 @@ def _inter_agent(system: ir.System, figures: _Figures) -> list[Block]:
     return out
 
 
-def _agent(agent: ir.Agent, number: str, figures: _Figures, facts: tuple[str, ...]
+def _agent(agent: ir.Agent, number: str, figures: _Figures, facts: tuple[ir.Fact, ...]
            ) -> list[Block]:
     """One agent of several: its subsystems' sections, one level below its own."""
     out: list[Block] = [Heading(2, number, (text("Agent "), code(agent.name)))]
@@ -171,7 +171,7 @@ def _agent(agent: ir.Agent, number: str, figures: _Figures, facts: tuple[str, ..
     return out
 
 
-def _subsystem(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ...],
+def _subsystem(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[ir.Fact, ...],
                level: int = 2) -> list[Block]:
     head = (code(sub.key), text(f": {sub.title}"))
     out: list[Block] = [Heading(level, number, head)]
@@ -218,7 +218,7 @@ def _memory_and_buffers(sub: ir.Subsystem, number: str, level: int = 3) -> list[
     return out
 
 
-def _fsm(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ...],
+def _fsm(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[ir.Fact, ...],
          level: int = 3) -> list[Block]:
     title = "FSM, behaviours, initial and terminal conditions"
     out: list[Block] = [Heading(level, number, (text(title),))]
@@ -242,7 +242,7 @@ def _fsm(sub: ir.Subsystem, number: str, figures: _Figures, facts: tuple[str, ..
         line += extension_note(b.extension)
         out.append(Paragraph(tuple(line)))
         out.append(Formula(fx.conditions_formula(sub, b, table)))
-    proven = [f.partition(": ")[2] for f in facts if f.startswith(f"{sub.key}: ")]
+    proven = [f.text for f in facts if f.subsystem == sub.key]
     if proven:
         out.append(Paragraph((strong("Checked"), text(": " + "; ".join(proven) + "."))))
     return out

@@ -50,13 +50,12 @@ def constant_memory(sub: ir.Subsystem) -> dict[str, Any]:
 
 def check_system(
     system: ir.System, proof_timeout: float | None = None
-) -> tuple[list[Diagnostic], list[str]]:
+) -> tuple[list[Diagnostic], list[ir.Fact]]:
     """Diagnostics and derived facts for a System whose parts all built; each subsystem's
     proofs get `proof_timeout` seconds (default: the `redcube.expr.proofs.time_limit` in
     force)."""
     diagnostics: list[Diagnostic] = []
-    facts: list[str] = list(time_facts(system))
-    facts += plant_facts(system)
+    facts = [ir.Fact(f) for f in (*time_facts(system), *plant_facts(system))]
     for sub in system.subsystems():
         d, f = check_subsystem(sub, system.file, proof_timeout)
         diagnostics += d
@@ -89,9 +88,9 @@ def _limit_hint(seconds: float) -> str:
 
 def check_subsystem(
     sub: ir.Subsystem, file: str, proof_timeout: float | None = None
-) -> tuple[list[Diagnostic], list[str]]:
+) -> tuple[list[Diagnostic], list[ir.Fact]]:
     diagnostics: list[Diagnostic] = []
-    facts: list[str] = []
+    facts: list[ir.Fact] = []
     behaviours = list(sub.behaviours.values())
     if not behaviours:
         return diagnostics, facts
@@ -109,8 +108,11 @@ def check_subsystem(
     names = ", ".join(b.name for b in behaviours)
     if verdict.proven:
         facts.append(
-            f"{sub.key}: initial conditions of {names} are mutually exclusive and exhaustive "
-            f"({_proven_over(verdict.atoms, constants_read(initials, constants), fixed)})"
+            ir.Fact(
+                f"initial conditions of {names} are mutually exclusive and exhaustive "
+                f"({_proven_over(verdict.atoms, constants_read(initials, constants), fixed)})",
+                sub.key,
+            )
         )
     else:
         diagnostics += _selection_failures(sub, verdict, behaviours, where, prover, seconds)
@@ -246,7 +248,7 @@ def _ending(
     b: ir.Behaviour,
     behaviours: list[ir.Behaviour],
     prover: Prover,
-    facts: list[str],
+    facts: list[ir.Fact],
     seconds: float,
 ) -> list[Diagnostic]:
     """Warn when, selected in some situation, a behaviour can never make its terminal
@@ -269,7 +271,7 @@ def _ending(
     if found is None:
         return []
     if len(behaviours) == 1:
-        facts.append(f"{sub.key}: {b.name} is its only behaviour and runs forever")
+        facts.append(ir.Fact(f"{b.name} is its only behaviour and runs forever", sub.key))
         return []
     frozen = [
         a for a in atoms_of([b.initial, b.terminal], prover.constants) if a.key[1] in step.frozen

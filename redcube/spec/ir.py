@@ -236,6 +236,18 @@ class Instance:
 
 
 @dataclass(frozen=True)
+class Fact:
+    """Something the checker derived or proved: about one subsystem (its key), or about the
+    whole system (`subsystem` None). `str()` is the line validate prints."""
+
+    text: str
+    subsystem: str | None = None
+
+    def __str__(self) -> str:
+        return f"{self.subsystem}: {self.text}" if self.subsystem is not None else self.text
+
+
+@dataclass(frozen=True)
 class System:
     """A checked spec."""
 
@@ -247,7 +259,7 @@ class System:
     plant: Plant | None
     assumptions: Mapping[str, Assumption]
     base_step_ms: int
-    facts: tuple[str, ...] = field(default=())
+    facts: tuple[Fact, ...] = field(default=())
     properties: tuple[PropertySpec, ...] = field(default=())
     instances: tuple[Instance, ...] = field(default=())
 

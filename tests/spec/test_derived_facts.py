@@ -52,7 +52,7 @@ def test_validate_prints_the_seed_figures_and_proofs() -> None:
 def test_the_facts_are_in_the_checked_system() -> None:
     result = check_spec(A1)
     assert result.ok and not result.warnings
-    facts = result.system.facts  # type: ignore[union-attr]
+    facts = [str(f) for f in result.system.facts]  # type: ignore[union-attr]
     assert set(SEED_FIGURES + PROOFS) <= set(facts)
     assert result.system.subsystem("c1").memory["n_d"].init == 10  # type: ignore[union-attr]
 

@@ -53,7 +53,7 @@ def test_minimal_spec_builds_the_declared_system() -> None:
 
 
 def test_minimal_spec_facts() -> None:
-    facts = check_spec(MINIMAL).system.facts  # type: ignore[union-attr]
+    facts = [str(f) for f in check_spec(MINIMAL).system.facts]  # type: ignore[union-attr]
     assert "c.n = 2 = c step / e step" in facts
     assert "speed_max = 0.5 m/s: 0.5 mm per e step (1 ms)" in facts
     assert "speed_max = 0.5 m/s: 1 mm per c step (2 ms)" in facts

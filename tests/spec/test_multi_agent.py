@@ -64,7 +64,7 @@ def test_period_ratio_and_travel_read_the_right_agents_subsystem() -> None:
     assert system.subsystem("a1.c").memory["ratio"].init == 2  # bare c: its own agent's
     assert system.subsystem("a2.c").memory["slower"].init == 2  # a2.c / a1.c = 40 / 20
     assert system.assumptions["speed"].travel_per_step == ("a1.ticker",)
-    facts = "\n".join(system.facts)
+    facts = "\n".join(map(str, system.facts))
     assert "a1.c.ratio = 2 = a1.c step / a1.ticker step" in facts
     assert "a2.c.slower = 2 = a2.c step / a1.c step" in facts
     assert "a1.c step / a2.c step = 1/2 (agents linked by buffers)" in facts
@@ -128,7 +128,7 @@ def test_the_order_agents_are_listed_in_changes_no_fact(tmp_path: Path) -> None:
     def facts(system: ir.System) -> list[str]:
         """The facts, the steps of the time line as a set (it lists them in order)."""
         out = []
-        for f in system.facts:
+        for f in map(str, system.facts):
             if f.startswith("time: "):
                 head, steps, devices = f.split("; ")
                 f = f"{head}; {sorted(steps.split(', '))}; {devices}"
