@@ -25,7 +25,8 @@ def tex_word(name: str) -> str:
 
 
 def symbols(sub: ir.Subsystem) -> dict[str, str]:
-    """Name (memory field, 'buffer.field', buffer, built-in) → LaTeX symbol."""
+    """Name (memory field, 'buffer.field', buffer, built-in) → LaTeX symbol; a buffer's
+    field is written after its buffer's (x_s.temp, not temp: a formula names what it reads)."""
     out: dict[str, str] = {name: tex_name(name) for name in BUILTINS}
     out["t"] = "t"
     for name, f in sub.memory.items():
@@ -33,12 +34,16 @@ def symbols(sub: ir.Subsystem) -> dict[str, str]:
     for bname, buf in (*sub.inputs.items(), *sub.outputs.items()):
         out[bname] = buf.symbol or tex_name(bname)
         for fname, f in buf.fields.items():
-            out[f"{bname}.{fname}"] = f.symbol or tex_name(fname)
+            out[f"{bname}.{fname}"] = f"{out[bname]}.{f.symbol or tex_name(fname)}"
     return out
 
 
 def subsystem_symbol(sub: ir.Subsystem) -> str:
-    return sub.symbol or tex_name(sub.name)
+    """The subsystem's symbol; in a system of several agents (where a key is AGENT.NAME)
+    qualified by its agent, so two agents' subsystems c are told apart."""
+    if sub.key == sub.name:
+        return sub.symbol or tex_name(sub.name)
+    return f"{tex_name(sub.agent)}.{sub.symbol}" if sub.symbol else tex_name(sub.key)
 
 
 def condition(node: Predicate, table: dict[str, str]) -> str:
@@ -125,8 +130,7 @@ def signature_formula(sub: ir.Subsystem, b: ir.Behaviour, tr: ir.Transition,
     """'[outputs] = f(inputs)', the seed's first line of every transition function; long
     lists are broken into aligned rows, since display math does not break by itself."""
     fields = sub.memory if tr.target == "memory" else sub.outputs[tr.target].fields
-    prefix = "" if tr.target == "memory" else f"{tr.target}."
-    outs = [table.get(prefix + name, fields[name].symbol or tex_name(name)) for name in tr.assigns]
+    outs = [fields[name].symbol or tex_name(name) for name in tr.assigns]  # f names the target
     args = [ref_symbol(r, table) for r in transition_inputs(b, tr)]
     name = function_name(sub, b, tr)
     if len(outs) <= PER_LINE and len(args) <= PER_LINE:

@@ -119,7 +119,7 @@ def test_the_description_has_the_system_and_its_links_then_each_agent(two) -> No
     for stem in ("system", "structure", "fsm_a1.c", "fsm_a2.c", "dfd_a2.c_Answer"):
         assert f"(f/{stem}.dot)" in text
     assert "a2.c has 2 behaviours: Idle, Answer." in text
-    assert "| `a2.c` | $\\mathit{c}$ | control subsystem | 40 ms |" in text
+    assert "| `a2.c` | $\\mathit{a2.c}$ | control subsystem | 40 ms |" in text
 
 
 def test_a_single_agent_description_keeps_its_flat_numbering() -> None:
