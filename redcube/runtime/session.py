@@ -140,16 +140,20 @@ def plant_request(system: ir.System, options: RunOptions) -> tuple[type[Plant], 
 
 
 def _diagnostic(system: ir.System, problem: Problem | Diagnostic) -> Diagnostic:
-    """A plant's problem located in the spec (read again: the System keeps no positions)."""
+    """A plant's problem located in the spec (read again: the System keeps no positions),
+    its instances expanded as validate reads it: a device an instance declares is located
+    at the template's device, the instance named."""
     if isinstance(problem, Diagnostic):
         return problem
     from redcube.spec.source import load_yaml
+    from redcube.spec.templates import expand, unfold
 
     try:
-        doc = load_yaml(system.file)
+        doc = expand(load_yaml(system.file))
     except SpecError:
         return Diagnostic(Location(system.file), problem.message, hint=problem.hint)
-    return doc.diag(problem.path, problem.message, key=problem.key, hint=problem.hint)
+    found = doc.diag(problem.path, problem.message, key=problem.key, hint=problem.hint)
+    return unfold([found])[0]
 
 
 def start_plant(cls: type[Plant], request: PlantRequest) -> Plant:
