@@ -14,7 +14,12 @@ from redcube.expr.limits import DEFAULT_TIMEOUT_S
 
 def validate(
     specs: Annotated[list[Path], typer.Argument(help="Spec files to check.", metavar="SPEC...")],
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+    quiet: Annotated[
+        bool,
+        typer.Option(
+            "--quiet", "-q", help="Print only problems and each spec's verdict, not the facts."
+        ),
+    ] = False,
     proof_timeout: Annotated[
         float,
         typer.Option(
