@@ -15,7 +15,8 @@ by key (`a1.c`) wherever the text leaves their agent open.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import math as math_
+from collections.abc import Iterable, Mapping
 
 from redcube.errors import Diagnostic
 from redcube.export import formulas as fx
@@ -295,11 +296,30 @@ def _block_item(block: ir.BlockUse) -> Inline:
     if wiring:
         line += [text("; reads "), code(", ".join(wiring))]
     if block.params:
-        params = ", ".join(f"{k} = {v!r}" for k, v in block.params.items())
-        line += [text("; parameters "), code(params)]
+        line += [text("; parameters "), *_params(block.params)]
     line.append(text("."))
     line += extension_note(block.extension)
     return tuple(line)
+
+
+def _params(params: Mapping[str, object]) -> Inline:
+    """`k = v, …` as one code span; an infinite number (a block's default) is ∞ in math."""
+    out: list = []
+    run = ""
+    for k, v in params.items():
+        sep = ", " if run else ""
+        if isinstance(v, float) and math_.isinf(v):
+            if out and not run:
+                out.append(text(", "))
+            out += [code(f"{run}{sep}{k} = "), math("\\infty" if v > 0 else "-\\infty")]
+            run = ""
+        else:
+            if out and not run:
+                out.append(text(", "))
+            run += f"{sep}{k} = {v!r}"
+    if run:
+        out.append(code(run))
+    return tuple(out)
 
 
 def _time_steps(system: ir.System, number: str) -> list[Block]:

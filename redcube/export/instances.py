@@ -17,15 +17,24 @@ def instance_blocks(system: ir.System) -> list[Block]:
                         "instance's body is its template's with the values below put in "
                         "(a default is the template's own value) and its patch applied:"),)),
     ]
-    out.append(Bullets(tuple(_item(i) for i in system.instances)))
+    items: list[Inline] = []
+    for n, instance in enumerate(system.instances):
+        if n and system.instances[n - 1].name == instance.name:
+            # A template whose body is an instance of another: one part, one item.
+            items[-1] = (*items[-1][:-1], text("; its template's body is "),
+                         *_item(instance, head=False))
+        else:
+            items.append(_item(instance))
+    out.append(Bullets(tuple(items)))
     return out
 
 
-def _item(instance: ir.Instance) -> Inline:
-    head = (code(instance.name), text(f": an instance of the {instance.kind} template "),
-            code(instance.template),
+def _item(instance: ir.Instance, head: bool = True) -> Inline:
+    what = (text(f"an instance of the {instance.kind} template "), code(instance.template),
             text(f" (defined at line {instance.template_location.line} of "),
             code(instance.template_location.file.rsplit("/", 1)[-1]), text(")"))
+    if head:
+        what = (code(instance.name), text(": "), *what)
     values: list = [text("; it has no parameters")] if not instance.values else [text("; ")]
     for n, (name, value, given) in enumerate(instance.values):
         if n:
@@ -39,4 +48,4 @@ def _item(instance: ir.Instance) -> Inline:
             if n:
                 values.append(text(", "))
             values += [code(path), text(f" ({how})")]
-    return (*head, *values, text("."))
+    return (*what, *values, text("."))
