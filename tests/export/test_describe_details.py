@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 
 from export_paths import ROOT
 
@@ -49,3 +50,40 @@ def test_an_infinite_block_parameter_is_infinity(a1) -> None:
              "stuck_after_s = ", "code"),
         Span("\\infty", "math"), Span(", ", "text"), Span("lo = ", "code"),
         Span("-\\infty", "math"), Span(".", "text"))
+
+
+def _listed_order() -> list[str]:
+    """The sections docs/diagrams.md lists for the formal description, in its order."""
+    doc = (ROOT / "docs" / "diagrams.md").read_text(encoding="utf-8")
+    part = doc[doc.index("The formal description in the seed's order:"):]
+    part = part[:part.index("A system of several agents")]
+    return re.findall(r"^\d+\. \*\*(.+?)\*\*", part, flags=re.M)
+
+
+HEADINGS = {  # what each listed section is in the generated Markdown
+    "1 Assumptions": r"^## 1 Assumptions$",
+    "2 Structure": r"^## 2 Structure$",
+    "2.1, 2.2, …": r"^## 2\.1 `",
+    "the time steps": r"^## 2\.\d+ Time steps$",
+    "the safety properties": r"^## 2\.\d+ Safety properties$",
+}
+
+
+def test_the_sections_come_in_the_order_docs_diagrams_lists_them(traffic) -> None:
+    listed = _listed_order()
+    assert listed == list(HEADINGS)
+    md = render(traffic.system, traffic.diagnostics, "md", source="t.yaml", figures_dir="f")
+    at = [re.search(HEADINGS[name], md, flags=re.M) for name in listed]
+    assert all(at), [n for n, m in zip(listed, at, strict=True) if not m]
+    assert [m.start() for m in at] == sorted(m.start() for m in at)  # type: ignore[union-attr]
+    structure = md[at[1].start():at[2].start()]  # type: ignore[union-attr]
+    assert "Time steps" not in structure
+
+
+def test_without_assumptions_the_description_starts_at_2_and_instances_are_in_2() -> None:
+    result = check_spec(INSTANCES)
+    assert result.system is not None and not result.system.assumptions
+    md = render(result.system, result.diagnostics, "md", source="i.yaml", figures_dir="f")
+    headings = [line for line in md.splitlines() if line.startswith("## ")]
+    assert headings[0] == "## 2 Structure" and "## 1 Assumptions" not in md
+    assert md.index("## 2 Structure") < md.index("### Instances") < md.index("## 2.1 ")
