@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from redcube.agents.a1 import control
 from redcube.blocks import declaration
+from redcube.spec.types import conforms
 
 FLIP = np.diag([1.0, -1.0, -1.0])  # half a turn about x: a camera or gripper looking down
 RZ90 = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
@@ -176,11 +177,12 @@ def test_status_blocks_on_both_branches() -> None:
     assert control.free_on_arrival(motion=MOVING) == {"STATUS": "BUSY"}
 
 
-def test_outputs_have_the_declared_types() -> None:
-    assert isinstance(
-        control.grip_on_arrival(motion=MOVING, w=0.05, k=0.004, w_max=0.08)["w_e"], float
-    )
-    for block in (
+SAMPLES = {"pose": (IDENTITY, MOVING, X_0E), "float": (0.05, 0.0, 0.08)}
+
+
+@pytest.mark.parametrize(
+    "block",
+    [
         control.object_in_gripper,
         control.container_in_gripper,
         control.pose_error,
@@ -189,6 +191,20 @@ def test_outputs_have_the_declared_types() -> None:
         control.release_on_arrival,
         control.busy_on_arrival,
         control.free_on_arrival,
-    ):
-        decl = declaration(block)
-        assert decl is not None and decl.latex, block.__name__
+    ],
+    ids=lambda b: b.__name__,
+)
+def test_outputs_have_the_declared_types(block) -> None:
+    """Every result of every seed block, on each branch, is what its declaration writes."""
+    decl = declaration(block)
+    assert decl is not None and decl.latex, block.__name__
+    for i in range(3):  # identity (arrived), a motion, an ordinary pose
+        kwargs = {port: SAMPLES[vtype.kind][i] for port, vtype in decl.reads.items()}
+        result = block(**kwargs)
+        assert set(result) == set(decl.writes), (block.__name__, kwargs)
+        for port, vtype in decl.writes.items():
+            assert conforms(vtype, result[port]) is None, (block.__name__, port, result[port])
+            if vtype.kind == "float":  # conforms takes an int too; these return floats
+                assert isinstance(result[port], float), (block.__name__, port)
+            if vtype.kind == "enum":
+                assert result[port] in ("FREE", "BUSY")

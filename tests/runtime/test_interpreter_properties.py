@@ -13,9 +13,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from redcube.runtime.compiled import SubsystemRunner
+from redcube.runtime.engine import Interpreter
+from redcube.runtime.trace import TraceWriter
 from redcube.spec.load import check_spec
 from tests.conftest import SPECS
-from tests.runtime.helpers import run_trace, steps_of, without_timing, write_spec
+from tests.runtime.helpers import load, run_trace, steps_of, without_timing, write_spec
 
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
@@ -249,8 +251,30 @@ def test_a1_scripted_cycle_goes_free_busy_free():
 
 
 def test_trace_lines_are_valid_json_and_flushed_before_the_end(tmp_path):
-    text = (SPECS / "examples" / "counter.yaml").read_text()
-    path = write_spec(tmp_path, text)
-    records, _ = run_trace(path, 500)
-    assert records[0]["type"] == "header" and records[-1]["type"] == "end"
-    assert all(isinstance(json.dumps(r), str) for r in records)
+    """Read while the run goes on, the file holds every record so far, each a whole line
+    of strict JSON; the end record comes last."""
+    path = write_spec(tmp_path, (SPECS / "examples" / "counter.yaml").read_text())
+    trace_path = tmp_path / "t.jsonl"
+    interp = Interpreter(load(path), trace=TraceWriter(trace_path, header={"spec": "x"}))
+    seen: list[tuple[int, list[str]]] = []
+
+    def look(t_ms: int) -> None:
+        seen.append((t_ms, trace_path.read_text(encoding="utf-8").splitlines(keepends=True)))
+
+    interp.run(500, progress=look, progress_every_ms=100)
+    final = trace_path.read_text(encoding="utf-8").splitlines(keepends=True)
+    assert len(seen) == 5 and final[0].startswith('{"type":"header"')
+    for t_ms, lines in seen:
+        assert lines == final[:len(lines)]  # what was there stays, nothing half written
+        records = [json.loads(line, parse_constant=_no_constant) for line in lines]
+        assert all(line.endswith("\n") for line in lines)
+        assert [r["type"] for r in records].count("end") == 0
+        steps = [r for r in records if r["type"] == "step"]
+        # every step before t_ms is on disk already: c every 100 ms, ticker every 30, from 0
+        assert len(steps) == -(-t_ms // 100) + -(-t_ms // 30), t_ms
+    records = [json.loads(line, parse_constant=_no_constant) for line in final]
+    assert records[-1]["type"] == "end" and records[0]["type"] == "header"
+
+
+def _no_constant(name: str) -> None:
+    raise AssertionError(f"{name} in a trace line: not strict JSON")

@@ -83,10 +83,6 @@ def test_a_control_step_that_is_not_a_whole_number_of_effector_steps(tmp_path: P
 
 
 def test_the_reference_spec_prints_the_same_figures() -> None:
-    result = check_spec(REAL_A1)
-    unresolved = [d for d in result.errors if "does not resolve" in d.message]
-    if unresolved and len(unresolved) == len(result.errors):
-        pytest.skip("the reference spec's effector or receptor blocks are not written yet")
     code, lines = _validate(REAL_A1)
     assert code == 0, "\n".join(lines)
     for fact in SEED_FIGURES:
