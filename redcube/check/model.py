@@ -32,6 +32,7 @@ from redcube.expr.parse import ExprError, Node
 from redcube.expr.smt import Vocabulary, encode
 from redcube.spec import ir
 from redcube.spec.types import ValueType
+from redcube.spec.types import default as type_default
 
 State = dict[tuple, z3.ExprRef]
 
@@ -41,9 +42,8 @@ def tracked(vtype: ValueType) -> bool:
 
 
 def default(vtype: ValueType) -> Any:
-    return {"bool": False, "int": 0, "float": 0.0}.get(
-        vtype.kind, vtype.values[0] if vtype.values else None
-    )
+    """A tracked channel's value before its device gives one: its type's default."""
+    return type_default(vtype)
 
 
 @dataclass

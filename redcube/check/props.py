@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 from redcube.expr.bound import Lit, Ref, Var
 from redcube.expr.parse import MAX_LENGTH, And, Cmp, ExprError, New, Node, Not, Or, walk
+from redcube.expr.smt import SUPPORTED
 from redcube.spec import ir
 from redcube.spec.types import ValueType
 
@@ -39,7 +40,8 @@ NONE = "(none)"
 BOOL = ValueType("bool")
 _CMP = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">="}
 _CONSTANTS = {"true": True, "false": False, "True": True, "False": False}
-TRACKED = ("bool", "enum", "int", "float")
+TRACKED = SUPPORTED
+"""The kinds a property reads: those the solver has a sort for (the registry's `Kind.smt`)."""
 
 
 @dataclass(frozen=True)
@@ -104,8 +106,8 @@ class _Binder:
     def tracked(self, vtype: ValueType, what: str, node: ast.AST) -> None:
         if vtype.kind not in TRACKED:
             raise self.error(
-                f"'{what}' is a {vtype.kind}: a property can read bool, enum, int and float "
-                "values only",
+                f"'{what}' is a {vtype.kind}: a property can read "
+                f"{', '.join(TRACKED[:-1])} and {TRACKED[-1]} values only",
                 node,
             )
 

@@ -13,6 +13,7 @@ from redcube.expr.bound import BUILTINS, Ref
 from redcube.expr.parse import Node as Predicate
 from redcube.expr.render import to_latex
 from redcube.spec import ir
+from redcube.spec.types import kind_of
 
 
 def tex_name(name: str) -> str:
@@ -77,13 +78,8 @@ def source_symbol(source: ir.Source, table: dict[str, str]) -> str:
 
 
 def constant(c: ir.Constant) -> str:
-    if isinstance(c.value, bool):
-        return tex_word("true" if c.value else "false")
-    if c.vtype.kind == "pose" and c.text == "identity":
-        return "\\mathbf{1}"
-    if isinstance(c.value, (int, float)):
-        return c.text
-    return tex_word(c.text)
+    """A literal as its type writes it in LaTeX (the registry's `Kind.latex`)."""
+    return kind_of(c.vtype).latex(c.value, c.text)
 
 
 def _producers(b: ir.Behaviour) -> dict[str, ir.BlockUse]:

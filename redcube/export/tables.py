@@ -7,16 +7,14 @@ metres and `rpy` in degrees), so a reader can compare the table with the YAML.
 
 from __future__ import annotations
 
-import dataclasses
-import math as pymath
 from fractions import Fraction
 from typing import Any
-
-import numpy as np
 
 from redcube.export import formulas as fx
 from redcube.export.document import Block, Inline, Paragraph, Table, code, math, strong, text
 from redcube.spec import ir
+from redcube.spec.types import ValueType, unit_text, without_unit
+from redcube.spec.types import text as type_value_text
 
 FIELD_HEADER = ("Symbol", "Name", "Meaning", "Type", "Unit", "Initial value")
 FIELD_WIDTHS = ("l", "l", "p{4.6cm}", "p{2.8cm}", "l", "p{3.2cm}")
@@ -31,38 +29,17 @@ def extension_note(reason: str | None) -> Inline:
 
 
 def type_text(vtype: Any) -> str:
-    return str(dataclasses.replace(vtype, unit=None))
+    return without_unit(vtype)
+
+
+def value_text(value: Any, kind: str | ValueType) -> str:
+    """A run-time value as the spec would write it (its type's text, from the registry)."""
+    return type_value_text(ValueType(kind) if isinstance(kind, str) else kind, value)
 
 
 def _number(value: float) -> str:
     text_ = f"{value:.6g}"
     return "0" if text_ == "-0" else text_
-
-
-def value_text(value: Any, kind: str) -> str:
-    """A run-time value as the spec would write it."""
-    if value is None:
-        return "—"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if kind == "pose":
-        return _pose_text(value)
-    if isinstance(value, np.ndarray):
-        return "[" + ", ".join(_number(float(v)) for v in value) + "]"
-    if isinstance(value, float):
-        return _number(value)
-    return str(value)
-
-
-def _pose_text(pose: Any) -> str:
-    import pinocchio as pin
-
-    xyz = [float(v) for v in pose.translation]
-    rpy = [pymath.degrees(float(v)) for v in pin.rpy.matrixToRpy(pose.rotation)]
-    if np.allclose(xyz, 0.0, atol=1e-12) and np.allclose(pose.rotation, np.eye(3), atol=1e-12):
-        return "identity"
-    return ("xyz [" + ", ".join(_number(v) for v in xyz) + "] m, rpy [" +
-            ", ".join(_number(round(v, 6)) for v in rpy) + "]°")
 
 
 def _meaning(f: ir.Field) -> Inline:
@@ -76,11 +53,11 @@ def field_row(f: ir.Field, *, with_init: bool) -> tuple[Inline, ...]:
     symbol: Inline = (math(f.symbol),) if f.symbol else (code(f.name),)
     init = "—"
     if with_init:
-        init = value_text(f.init, f.vtype.kind)
+        init = value_text(f.init, f.vtype)
         if f.derived:
             init += f" (= {f.derived})"
     return (symbol, (code(f.name),), _meaning(f), (text(type_text(f.vtype)),),
-            (text(f.vtype.unit or "—"),), (text(init),))
+            (text(unit_text(f.vtype) or "—"),), (text(init),))
 
 
 def memory_table(sub: ir.Subsystem) -> Table:
@@ -120,7 +97,7 @@ def device_table(system: ir.System) -> Table:
             meaning = (text(d.meaning + ": "),) if i == 0 and d.meaning else ()
             sym: Inline = (math(f.symbol),) if f.symbol else (text("—"),)
             rows.append((*lead, (text(f"{way} "), code(f.name)), sym, meaning + _meaning(f),
-                         (text(type_text(f.vtype)),), (text(f.vtype.unit or "—"),)))
+                         (text(type_text(f.vtype)),), (text(unit_text(f.vtype) or "—"),)))
     widths = ("l", "l", "l", "l", "l", "p{4cm}", "l", "l")
     return Table(header, tuple(rows), widths)
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from redcube.expr.parse import And, Cmp, Const, ExprError, Name, New, Node, Not, Or, walk
-from redcube.spec.types import ValueType
+from redcube.spec.types import ValueType, kind_of
 
 BUILTINS: dict[str, ValueType] = {
     "steps": ValueType("int"),
@@ -209,11 +209,13 @@ def _cmp(node: Cmp, scope: Scope) -> Node:
         if ltype.unit and rtype.unit and ltype.unit != rtype.unit:
             raise ExprError(f"cannot compare {ltype} with {rtype}: the units differ", node.col)
         return Cmp(node.col, node.op, left, right)
-    if ltype.kind != rtype.kind or ltype.kind in ("pose", "vector", "image", "any"):
+    ops = kind_of(ltype).comparisons
+    if ltype.kind != rtype.kind or not ops:
         raise ExprError(f"cannot compare {ltype} with {rtype}", node.col)
-    if node.op not in ("==", "!="):
+    if node.op not in ops:
         raise ExprError(
-            f"'{node.op}' needs numbers; {ltype} values compare only with == and !=", node.col
+            f"'{node.op}' needs numbers; {ltype} values compare only with {' and '.join(ops)}",
+            node.col,
         )
     if ltype.kind == "enum" and set(ltype.values) != set(rtype.values):
         raise ExprError(f"cannot compare {ltype} with {rtype}", node.col)

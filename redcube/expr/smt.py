@@ -23,7 +23,7 @@ import z3
 
 from redcube.expr.bound import Lit, Var
 from redcube.expr.parse import And, Cmp, New, Node, Not, Or
-from redcube.spec.types import ValueType
+from redcube.spec.types import REGISTRY, ValueType, kind_of
 
 
 @dataclass(frozen=True)
@@ -39,8 +39,13 @@ Key = tuple[str, str]  # ("new", buffer) | ("var", dotted name)
 Resolver = Callable[[Var], "z3.ExprRef | None"]
 NewResolver = Callable[[str], "z3.BoolRef | None"]
 
-SUPPORTED = ("bool", "enum", "int", "float")
-"""The kinds a predicate can read (poses, vectors and images cannot be compared)."""
+SUPPORTED = tuple(name for name, kind in REGISTRY.items() if kind.smt is not None)
+"""The kinds a predicate can read: those the registry gives a solver sort (`Kind.smt`)."""
+
+
+def _sort(vtype: ValueType) -> str | None:
+    """The solver sort of a type: 'bool', 'int', 'real', 'enum', or None."""
+    return kind_of(vtype).smt
 
 
 def exact(value: float | int) -> Fraction:
@@ -70,25 +75,25 @@ class Vocabulary:
         return self._sorts[key]
 
     def sort(self, vtype: ValueType) -> z3.SortRef:
-        if vtype.kind == "bool":
+        if _sort(vtype) == "bool":
             return z3.BoolSort(self.ctx)
-        if vtype.kind == "int":
+        if _sort(vtype) == "int":
             return z3.IntSort(self.ctx)
-        if vtype.kind == "float":
+        if _sort(vtype) == "real":
             return z3.RealSort(self.ctx)
-        if vtype.kind == "enum" and vtype.values:
+        if _sort(vtype) == "enum" and vtype.values:
             return self.enum_sort(vtype.values)[0]
         raise TypeError(f"no solver sort for {vtype}")
 
     def value(self, vtype: ValueType, value: Any) -> z3.ExprRef:
         """A literal of `vtype` as a z3 term."""
-        if vtype.kind == "bool":
+        if _sort(vtype) == "bool":
             return z3.BoolVal(bool(value), self.ctx)
-        if vtype.kind == "int":
+        if _sort(vtype) == "int":
             return z3.IntVal(int(value), self.ctx)
-        if vtype.kind == "float":
+        if _sort(vtype) == "real":
             return z3.RealVal(exact(value), self.ctx)
-        if vtype.kind == "enum":
+        if _sort(vtype) == "enum":
             return self.enum_sort(vtype.values)[1][value]
         raise TypeError(f"no solver value for {vtype}")
 
@@ -112,11 +117,11 @@ class Vocabulary:
     def read(self, model: z3.ModelRef, term: z3.ExprRef, vtype: ValueType) -> Any:
         """The Python value of `term` in `model`: bool, int, Fraction or an enum value."""
         v = model.evaluate(term, model_completion=True)
-        if vtype.kind == "bool":
+        if _sort(vtype) == "bool":
             return z3.is_true(v)
-        if vtype.kind == "int":
+        if _sort(vtype) == "int":
             return v.as_long()
-        if vtype.kind == "float":
+        if _sort(vtype) == "real":
             if z3.is_algebraic_value(v):  # irrational: cannot come from these formulas
                 v = v.approx(20)
             return Fraction(v.as_fraction())

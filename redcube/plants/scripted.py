@@ -45,7 +45,6 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, Protocol
 
 import numpy as np
-import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field
 
 from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError
@@ -59,7 +58,8 @@ from redcube.plants.base import (
 )
 from redcube.runtime.values import copy_value, to_json
 from redcube.spec.source import LocatedDoc, did_you_mean, load_yaml, validate_model
-from redcube.spec.types import ValueType, literal
+from redcube.spec.types import REGISTRY, ValueType, literal
+from redcube.spec.types import default as type_default
 
 MAX_STEPS = 100_000
 """Steps one timeline may list (the YAML loader's own node limit comes first)."""
@@ -74,7 +74,7 @@ MAX_CSV_ERRORS = 10
 RANDOM_CHUNK = 256
 """Random values are drawn this many at a time, always in time order."""
 TIMELINE_KINDS = ("steps", "constant", "pulse", "csv", "random")
-CSV_KINDS = ("float", "int", "bool", "enum")
+CSV_KINDS = tuple(name for name, kind in REGISTRY.items() if kind.scalar)
 RANDOM_KEYS = {"float": ("min", "max"), "int": ("min", "max"), "bool": ("p",), "enum": ("values",)}
 """The keys a random timeline takes, by channel kind (besides every_s)."""
 
@@ -230,19 +230,8 @@ class Random:
 
 
 def default_value(vtype: ValueType) -> Any:
-    """What a channel without a timeline gives: its type's zero."""
-    simple = {"float": 0.0, "int": 0, "bool": False, "any": None}
-    if vtype.kind in simple:
-        return simple[vtype.kind]
-    if vtype.kind == "enum":
-        return vtype.values[0] if vtype.values else ""
-    if vtype.kind == "vector":
-        return np.zeros(vtype.size or 0)
-    if vtype.kind == "pose":
-        return pin.SE3.Identity()
-    if vtype.kind == "image" and vtype.shape:
-        return np.zeros(vtype.shape, dtype=np.uint8)
-    return None
+    """What a channel without a timeline gives: its type's zero (the registry's default)."""
+    return type_default(vtype)
 
 
 def _ms(seconds: float) -> float:

@@ -31,7 +31,7 @@ from redcube.spec.model import (
     TransitionModel,
 )
 from redcube.spec.source import LocatedDoc, did_you_mean
-from redcube.spec.types import ValueType, accepts, literal
+from redcube.spec.types import ValueType, accepts, initial, literal
 
 P = tuple[str | int, ...]
 
@@ -825,17 +825,8 @@ def buffers_named(node: Node) -> list[str]:
 
 
 def default_value(vtype: ValueType) -> Any:
-    import numpy as np
-    import pinocchio as pin
-
-    return {
-        "float": 0.0,
-        "int": 0,
-        "bool": False,
-        "enum": vtype.values[0] if vtype.values else None,
-        "pose": pin.SE3.Identity(),
-        "vector": np.zeros(vtype.size or 0),
-    }.get(vtype.kind)
+    """A memory field's value without `init`: its type's (the registry's)."""
+    return initial(vtype)
 
 
 class BehaviourBuilder:

@@ -8,7 +8,7 @@ buffers, bindings, types across a data flow, the FSM proofs — is `redcube.spec
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
@@ -19,13 +19,19 @@ from pydantic import (
     model_validator,
 )
 
+from redcube.spec.types import FIELD_KINDS, field_details_problem
+
 IDENT = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Ident = Annotated[str, StringConstraints(pattern=IDENT)]
 PeriodName = Annotated[
     str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)?$")
 ]
 """A subsystem or device named for its time step: NAME, or AGENT.SUBSYSTEM."""
-FieldKind = Literal["float", "int", "bool", "enum", "pose", "vector", "image"]
+if TYPE_CHECKING:
+    FieldKind = str
+else:
+    FieldKind = Literal[FIELD_KINDS]
+"""The value types a field may declare: those of the registry (`redcube.spec.types`)."""
 
 MAX_PERIOD_MS = 3_600_000
 """The longest time step: an hour."""
@@ -60,23 +66,11 @@ class FieldModel(_Strict):
 
     @model_validator(mode="after")
     def _details_fit_kind(self) -> FieldModel:
-        if self.type == "vector" and self.size is None:
-            raise ValueError("a vector field needs 'size'")
-        if self.type != "vector" and self.size is not None:
-            raise ValueError("'size' is for vector fields only")
-        if self.type == "enum":
-            if not self.values:
-                raise ValueError("an enum field needs 'values', e.g. [FREE, BUSY]")
-            if len(set(self.values)) != len(self.values):
-                raise ValueError("enum values must be distinct")
-        elif self.values is not None:
-            raise ValueError("'values' is for enum fields only")
-        if self.shape is not None and (
-            self.type != "image" or len(self.shape) != 3 or self.shape[2] != 3
-        ):
-            raise ValueError("'shape' is for image fields only, as [height, width, 3]")
-        if self.type == "image" and self.init is not None:
-            raise ValueError("an image field has no initial value")
+        problem = field_details_problem(
+            self.type, self.size, self.values, self.shape, self.init is not None, self.unit
+        )
+        if problem is not None:
+            raise ValueError(problem)
         return self
 
 

@@ -132,8 +132,7 @@ def _title(panel: Panel, group: list[Series]) -> str:
     """'tip height (c1.x_e.T_0E_c.z)', 'c1.memory.track_p', 'e1_1.y_c.T_0E_c yaw'."""
     refs = ", ".join(str(s.ref) for s in group)
     title = f"{panel.title} ({refs})" if panel.title else refs
-    whole_pose_yaw = group[0].kind == "pose" and group[0].ref.component is None
-    return title + (" yaw" if whole_pose_yaw and group[0].labels == ["yaw"] else "")
+    return title + (f" {group[0].part}" if group[0].part else "")
 
 
 def _shade(ax: Any, summary: TraceSummary, sub: str, colours: dict[str, dict[str, str]]) -> None:

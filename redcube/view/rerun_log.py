@@ -36,6 +36,7 @@ from redcube.runtime.observe import Observer, RunView, camera_reports
 from redcube.runtime.trace import trace_layout
 from redcube.runtime.values import to_json
 from redcube.spec import ir
+from redcube.spec.types import REGISTRY, to_number
 from redcube.view.palette import behaviour_rgb
 from redcube.view.series import (
     FieldRef,
@@ -44,9 +45,7 @@ from redcube.view.series import (
     declared_fields,
     default_panels,
     parse_ref,
-    pose_parts,
     source_of,
-    to_number,
 )
 
 MISSING = (
@@ -136,12 +135,10 @@ class RerunRecorder(Observer):
                 static=True,
             )
         for ref, _, kind in self.fields:
-            if kind in ("enum", "bool"):
-                values = (
-                    ["false", "true"]
-                    if kind == "bool"
-                    else list(self.declared[ref.sub][ref.target][ref.name].get("values", []))
-                )
+            k = REGISTRY.get(kind)
+            if k is not None and k.enumerable:
+                declared = self.declared[ref.sub][ref.target][ref.name].get("values", [])
+                values = list(k.levels(tuple(declared)))
                 self.rec.log(
                     _field_path(ref),
                     rr.StateConfiguration(values=values, colors=_colours(len(values))),
@@ -199,8 +196,9 @@ class RerunRecorder(Observer):
                 return
             value = to_json(written.values[name])
         rr, path = self.rr, _field_path(ref)
-        if kind in ("enum", "bool"):
-            state = str(value).lower() if kind == "bool" else str(value)
+        k = REGISTRY.get(kind)
+        if k is not None and k.enumerable:
+            state = k.level(value)
             if self.last_state.get(path) != state:
                 self.last_state[path] = state
                 self.rec.log(path, rr.StateChange(state=state))
@@ -359,28 +357,24 @@ def _field_path(ref: FieldRef) -> str:
 def _components(
     kind: str, value: Any, component: str | None
 ) -> list[tuple[str, list[str], list[float]]]:
-    """(entity suffix, series names, numbers) of one value."""
-    if kind == "pose":
-        x, y, z, roll, pitch, yaw = pose_parts(value)
-        named = {
-            "x": x,
-            "y": y,
-            "z": z,
-            "roll": math.degrees(roll),
-            "pitch": math.degrees(pitch),
-            "yaw": math.degrees(yaw),
-        }
-        if component is not None:
-            return [("", [component], [named[component]])]
-        return [("/position", ["x", "y", "z"], [x, y, z]), ("/yaw_deg", ["yaw"], [named["yaw"]])]
-    if kind == "vector" and isinstance(value, list):
-        numbers = [to_number(v) for v in value]
-        labels = ["x", "y", "z"] if len(numbers) <= 3 else [str(i) for i in range(len(numbers))]
-        if component is not None:
-            index = labels.index(component) if component in labels else int(component)
-            return [("", [labels[index]], [numbers[index]])]
-        return [("", labels, numbers)]
-    return [("", [""], [to_number(value)])]
+    """(entity suffix, series names, numbers) of one value, as its type splits it (angles
+    in degrees)."""
+    k = REGISTRY.get(kind)
+    if k is None or not k.components(None):
+        return [("", [""], [to_number(value)])]
+    columns = k.columns([value])
+    numbers = k.numbers(value, len(columns))
+    numbers = [
+        math.degrees(v) if c in k.angles else v for c, v in zip(columns, numbers, strict=True)
+    ]
+    if component is not None:
+        index = k.column_of(component, columns)
+        return [("", [columns[index]], [numbers[index]])]
+    return [
+        (f"/{g.entity}" if g.entity else "", list(g.names),
+         [numbers[columns.index(n)] for n in g.names])
+        for g in k.plot_groups(columns)
+    ]
 
 
 def _camera_devices(system: ir.System) -> dict[str, str]:

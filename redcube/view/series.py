@@ -27,9 +27,9 @@ import numpy as np
 
 from redcube.errors import Diagnostic, Location, SpecError
 from redcube.spec.source import did_you_mean
+from redcube.spec.types import POSE_PARTS, REGISTRY, VECTOR_NAMES, Kind, pose_parts, to_number
 
-POSE_PARTS = ("x", "y", "z", "roll", "pitch", "yaw")
-VECTOR_NAMES = ("x", "y", "z")
+__all__ = ["POSE_PARTS", "VECTOR_NAMES", "pose_parts", "to_number"]
 
 
 @dataclass(frozen=True)
@@ -96,13 +96,14 @@ class Series:
     boolean is the index of its value in `levels`."""
 
     ref: FieldRef
-    kind: str  # "number" | "bool" | "enum" | "vector" | "pose"
+    kind: str  # "number" (an int or a float), or the value type's name
     unit: str | None
     labels: list[str]
     t_s: np.ndarray
     values: np.ndarray
     levels: list[str] | None = None
     source: str = ""  # where the values come from, e.g. "written by e1_1.y_c"
+    part: str = ""  # what the title adds for one part of a whole value ('yaw' of a pose)
 
 
 @dataclass
@@ -213,25 +214,22 @@ def _problem(
             hint="plot what a subsystem wrote instead (its output buffers, or a memory field)",
         )
     kind = fields[ref.name].get("kind")
-    if kind in ("image", "any") or (kind not in ("pose", "vector") and ref.component):
-        if kind in ("image", "any"):
-            return Diagnostic(Location("--field"), f"{ref}: a value of type {kind} has no plot")
+    k = _kind(kind)
+    if k is not None and not k.plottable:
+        return Diagnostic(Location("--field"), f"{ref}: a value of type {kind} has no plot")
+    names = list(k.components(fields[ref.name].get("size"))) if k is not None else []
+    if ref.component and not names:
         return Diagnostic(
             Location("--field"),
-            f"{ref}: {'an' if kind[:1] in 'aeiou' else 'a'} {kind} has no components",
+            f"{ref}: {'an' if str(kind)[:1] in 'aeiou' else 'a'} {kind} has no components",
         )
-    if ref.component is not None:
-        names = _component_names(kind, fields[ref.name].get("size"))
-        if ref.component not in names:
-            return refuse(f"a {kind} has no component '{ref.component}'", ref.component, names)
+    if ref.component is not None and ref.component not in names:
+        return refuse(f"a {kind} has no component '{ref.component}'", ref.component, names)
     return None
 
 
-def _component_names(kind: str | None, size: Any) -> list[str]:
-    if kind == "pose":
-        return list(POSE_PARTS)
-    n = size if isinstance(size, int) and size > 0 else 3
-    return [str(i) for i in range(n)] + (list(VECTOR_NAMES) if n <= 3 else [])
+def _kind(name: Any) -> Kind | None:
+    return REGISTRY.get(name) if isinstance(name, str) else None
 
 
 def collector(refs: Sequence[FieldRef], header: dict[str, Any]) -> _Collector:
@@ -271,78 +269,57 @@ def _series(
 ) -> list[Series]:
     """The series of one field: one, or for a whole pose two (position in m, yaw in deg)."""
     kind = decl.get("kind") or _guess_kind(samples)
+    k = _kind(kind)
     unit = decl.get("unit")
     source = "memory" if key[1] == "memory" else f"written by {key[0]}.{key[1]}"
     t = np.array([s[0] / 1000.0 for s in samples], dtype=float)
     values = [s[1] for s in samples]
-    levels: list[str] | None = None
-    if kind == "pose":
-        data = np.array([pose_parts(v) for v in values], dtype=float).reshape(-1, 6)
-        data[:, 3:] = np.degrees(np.unwrap(data[:, 3:], axis=0))
-        parts = [(["x", "y", "z"], unit or "m"), (["yaw"], "deg")]
-        if ref.component is not None:
-            parts = [([ref.component], "deg" if ref.component in POSE_PARTS[3:] else unit or "m")]
-        return [
-            Series(
-                ref, kind, u, names, t, data[:, [POSE_PARTS.index(n) for n in names]], None, source
-            )
-            for names, u in parts
-        ]
-    if kind == "vector":
-        width = max((len(v) for v in values if isinstance(v, list)), default=0)
-        rows = [[to_number(x) for x in v] if isinstance(v, list) else [] for v in values]
-        data = np.array([(r + [math.nan] * width)[:width] for r in rows], dtype=float)
-        data = data.reshape(-1, width)
-        labels = list(VECTOR_NAMES) if width <= 3 else [str(i) for i in range(width)]
-        if ref.component is not None:
-            column = labels.index(ref.component) if ref.component in labels else int(ref.component)
-            return [Series(ref, kind, unit, [labels[column]], t, data[:, [column]], None, source)]
-        return [Series(ref, kind, unit, labels, t, data, None, source)]
-    if kind in ("enum", "bool"):
-        if kind == "bool":
-            levels = ["false", "true"]
-        else:
-            levels = list(decl.get("values") or dict.fromkeys(str(v) for v in values))
+    if k is not None and k.components(decl.get("size")):
+        return _parts(ref, k, str(kind), unit, t, values, source)
+    if k is not None and k.enumerable:
+        levels = list(k.levels(tuple(decl.get("values") or ()))
+                      or dict.fromkeys(k.level(v) for v in values))
         index = {name: i for i, name in enumerate(levels)}
-        shown = [str(v).lower() if kind == "bool" else str(v) for v in values]
-        data = np.array([index.get(v, math.nan) for v in shown], dtype=float).reshape(-1, 1)
-        return [Series(ref, kind, unit, [""], t, data, levels, source)]
+        data = np.array([index.get(k.level(v), math.nan) for v in values], dtype=float)
+        return [Series(ref, str(kind), unit, [""], t, data.reshape(-1, 1), levels, source)]
     data = np.array([to_number(v) for v in values], dtype=float).reshape(-1, 1)
     return [Series(ref, "number", unit, [""], t, data, None, source)]
 
 
+def _parts(
+    ref: FieldRef, k: Kind, kind: str, unit: str | None, t: np.ndarray, values: list[Any],
+    source: str,
+) -> list[Series]:
+    """The series of a value of several components (a pose, a vector): one per group the
+    type draws, or the one component asked for; angles unwrapped, in degrees."""
+    columns = k.columns(values)
+    width = len(columns)
+    data = np.array([k.numbers(v, width) for v in values], dtype=float).reshape(-1, width)
+    angles = [i for i, c in enumerate(columns) if c in k.angles]
+    if angles:
+        data[:, angles] = np.degrees(np.unwrap(data[:, angles], axis=0))
+    groups = k.plot_groups(columns)
+    if ref.component is not None:
+        column = k.column_of(ref.component, columns)
+        name = columns[column]
+        default = next((g.unit for g in groups if name in g.names), None)
+        u = "deg" if name in k.angles else unit or default
+        return [Series(ref, kind, u, [name], t, data[:, [column]], None, source)]
+    out = []
+    for g in groups:
+        u = "deg" if g.names and all(n in k.angles for n in g.names) else unit or g.unit
+        picked = data[:, [columns.index(n) for n in g.names]]
+        out.append(Series(ref, kind, u, list(g.names), t, picked, None, source, g.title))
+    return out
+
+
 def _guess_kind(samples: list[tuple[int, Any]]) -> str:
+    """The type of a field the trace's header does not declare, from its values."""
     for _, v in samples:
-        if isinstance(v, dict) and "xyz" in v:
-            return "pose"
-        if isinstance(v, list):
-            return "vector"
-        if isinstance(v, bool):
-            return "bool"
-        if isinstance(v, str) and v not in ("nan", "inf", "-inf"):
-            return "enum"
+        for k in REGISTRY.values():
+            if k.json_owns(v):
+                return k.name
     return "number"
-
-
-def to_number(value: Any) -> float:
-    """A traced number as a float (NaN for what is not one)."""
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        return math.nan
-
-
-def pose_parts(value: Any) -> list[float]:
-    """x, y, z, roll, pitch, yaw (rad, ZYX) of a traced pose."""
-    try:
-        x, y, z = (float(v) for v in value["xyz"])
-        qx, qy, qz, qw = (float(v) for v in value["quat"])
-    except (TypeError, KeyError, ValueError):
-        return [math.nan] * 6
-    roll = math.atan2(2 * (qw * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (qw * qy - qz * qx))))
-    yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
-    return [x, y, z, roll, pitch, yaw]
 
 
 @dataclass(frozen=True)
@@ -364,7 +341,7 @@ REFERENCE_PANELS = (
 )
 """What `trace plot` draws of the reference agent (specs/agent_a1.yaml) by default."""
 GENERIC_MAX = 6
-PLOTTABLE = ("int", "float", "bool", "enum", "vector", "pose")
+PLOTTABLE = tuple(name for name, k in REGISTRY.items() if k.plottable)
 
 
 def default_panels(header: dict[str, Any]) -> tuple[list[Panel], bool]:

@@ -36,6 +36,8 @@ from typing import Any, Protocol, TypeVar
 
 import yaml
 
+from redcube.spec.types import FIELD_KINDS
+
 ROOT = Path(__file__).resolve().parents[2]
 SPECS = ROOT / "specs"
 HERE = Path(__file__).resolve().parent
@@ -888,7 +890,7 @@ def op_swap_name(ch: Chooser, tree: Any) -> str | None:
     return f"swap {path} = {value!r} (from {other})"
 
 
-KINDS = ["float", "int", "bool", "enum", "pose", "vector", "image"]
+KINDS = list(FIELD_KINDS)  # the value types a field may declare: the registry's
 
 
 def op_field_kind(ch: Chooser, tree: Any) -> str | None:
