@@ -31,9 +31,6 @@ from redcube.spec.templates import expanded
 
 OK_OUTCOMES = ("finished", "duration")
 """Run outcomes of a job that succeeded; `error` fails it; `interrupted` is not a result."""
-FAILURES = ("error", "invalid", "crash", "timeout")
-"""Why a job failed: the run stopped with an error, the variant did not check in the
-worker, the worker process died, the job ran past --job-timeout."""
 _CACHE_SIZE = 8
 _systems: OrderedDict[str, ir.System] = OrderedDict()
 

@@ -69,9 +69,6 @@ class Override:
     value: Any
     text: str  # the value as written, for labels
 
-    def as_json(self) -> dict[str, Any]:
-        return {"path": self.path, "value": self.value}
-
 
 @dataclass(frozen=True)
 class Axis:

@@ -4,7 +4,8 @@
 - `views`, `dfd`: the structure, FSM and data-flow views, from an `ir.System`;
 - `dot`, `mermaid`: the graph as DOT or Mermaid text;
 - `diagrams`: which diagrams a system has, their file names, writing and Graphviz rendering;
-- `document`, `describe`, `formulas`, `tables`: the formal description as a neutral document;
+- `document`, `describe`, `formulas`, `tables`, `instances`: the formal description as a
+  neutral document;
 - `markdown`, `latex`: the document as Markdown with math, or as a LaTeX document;
 - `docs`: writing a description with its figures beside it.
 

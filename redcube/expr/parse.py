@@ -5,7 +5,7 @@ boolean operators, `not`, comparisons, names, `buffer.field`, numeric/boolean/st
 constants (negative numbers too), and calls of the predicate functions `new(buffer)`. Anything
 else (other calls, subscripts, lambdas, dunders, arithmetic) is refused with its column,
 before anything is evaluated. The result is a small tree of frozen nodes; names stay
-unresolved until `redcube.expr.scope` binds them against a subsystem's declarations.
+unresolved until `redcube.expr.bound` binds them against a subsystem's declarations.
 """
 
 from __future__ import annotations

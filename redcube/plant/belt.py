@@ -153,11 +153,6 @@ class Belt:
     def _half_t(self) -> float:
         return self.cfg.slat_thickness / 2
 
-    @property
-    def slat_set(self) -> frozenset[int]:
-        """The bodies that carry cubes (kept for callers of the slat ring's name)."""
-        return self.bodies
-
     def _make_slat(self, i: int) -> int:
         half = (self.pitch / 2, self.cfg.width / 2, self._half_t)
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)

@@ -183,7 +183,8 @@ the walls are (the default container's nearest wall is 0.19 m from the arm's axi
 
 
 class PhysicsConfig(_Strict):
-    """Solver settings; the step is fixed at 1 ms (see physics.py for the measurements)."""
+    """Solver settings; the step is fixed at 1 ms (docs/plant.md, "Physics and the measured
+    reasons", has the measurements)."""
 
     solver_iterations: int = Field(default=50, ge=1, le=500)
     gravity: float = Field(default=-9.81, le=0.0, ge=-20.0)

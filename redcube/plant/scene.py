@@ -16,7 +16,6 @@ scripted pick of tests/plant/test_grasp.py, 1 m/s transport, 20 N fingers):
 
 from __future__ import annotations
 
-import numpy as np
 import pybullet as p
 
 from redcube.plant.config import ContainerConfig, PhysicsConfig
@@ -90,8 +89,3 @@ def add_container(client: int, cfg: ContainerConfig) -> int:
     body = p.createMultiBody(0.0, col, vis, list(cfg.pose.xyz), quat, physicsClientId=client)
     p.changeDynamics(body, -1, lateralFriction=FLOOR_FRICTION, physicsClientId=client)
     return body
-
-
-def container_centre_top(cfg: ContainerConfig) -> np.ndarray:
-    """The centre of the container's opening (a convenient release point is above it)."""
-    return np.array(cfg.pose.xyz) + cfg.pose.rotation() @ np.array([0.0, 0.0, cfg.wall_height])

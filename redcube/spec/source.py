@@ -126,11 +126,6 @@ class LocatedDoc:
         template put values into it (`redcube.spec.templates.ExpandedDoc`)."""
         return col, text
 
-    def line_text(self, line: int) -> str:
-        """The source line `line` (1-based), '' when out of range."""
-        lines = self.text.splitlines()
-        return lines[line - 1] if 0 < line <= len(lines) else ""
-
     def locate(self, path: Sequence[str | int], *, key: bool = False) -> Location:
         """The location of `path`, falling back to the nearest parent that exists."""
         path = tuple(path)
@@ -167,13 +162,11 @@ class _Builder:
         self.file = file
         self.doc = LocatedDoc(None, file)
         self.errors: list[Diagnostic] = []
-        self.visited = 0
         self.constructor = yaml.constructor.SafeConstructor()
 
     def build(self, node: yaml.Node, path: Path_) -> Any:
-        self.visited += 1
-        if self.visited > MAX_NODES:
-            raise _TooBig
+        """Plain data from a node that `_refuse_expansion` has sized (at most MAX_NODES,
+        keys counted): building it visits no more nodes than that."""
         self.doc.value_locations.setdefault(path, _loc(self.file, node.start_mark))
         if isinstance(node, yaml.MappingNode):
             if node.tag != _MAP:
@@ -427,16 +420,6 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedDoc:
     if nodes and nodes[0] is not None:
         try:
             builder.doc.data = builder.build(nodes[0], ())
-        except _TooBig:
-            raise SpecError(
-                [
-                    Diagnostic(
-                        Location(file, 1, 1),
-                        f"document expands to more than {MAX_NODES} nodes (alias bomb?)",
-                        hint="aliases may be used, but not to multiply the document",
-                    )
-                ]
-            ) from None
         except RecursionError:
             raise SpecError([Diagnostic(Location(file, 1, 1), "YAML nesting too deep")]) from None
     if builder.errors:
