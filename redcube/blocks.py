@@ -10,13 +10,40 @@ callable in tests.
 from __future__ import annotations
 
 import inspect
+import re
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from redcube.spec.types import ValueType, parse_block_type
 
 ATTRIBUTE = "__redcube_block__"
+_SIZED = re.compile(r"^\s*vector\[([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*)\]\s*$")
+
+
+def port_type(text: str) -> tuple[ValueType, str | None]:
+    """A port's short type string read: its type, and for 'vector[PARAM]' or
+    'vector[PARAM.KEY...]' the parameter path that gives the vector's length (the type
+    itself is then 'vector', of any length, until a use of the block puts it in)."""
+    match = _SIZED.match(text)
+    if match:
+        return ValueType("vector"), match.group(1)
+    return parse_block_type(text), None
+
+
+def size_from_params(path: str, params: Mapping[str, Any]) -> int | str:
+    """The length that a port's `vector[PATH]` names in a block use's parameters: the value
+    at PATH, a whole number >= 1 or the length of a list; a text saying what is wrong if not."""
+    value: Any = params
+    for key in path.split("."):
+        if not isinstance(value, Mapping) or key not in value:
+            return f"its parameters have no '{path}'"
+        value = value[key]
+    if isinstance(value, list | tuple) and value:
+        return len(value)
+    if isinstance(value, int) and not isinstance(value, bool) and value >= 1:
+        return value
+    return f"its parameter '{path}' is {value!r}, neither a whole number >= 1 nor a list"
 
 
 @dataclass(frozen=True)
@@ -30,6 +57,26 @@ class BlockDecl:
     latex: str | None
     doc: str
     ensures: str | None = None  # a condition over the ports that every result satisfies
+    sized: Mapping[str, str] = field(default_factory=dict)
+    """Ports whose vector length a parameter gives ('vector[robot.joints]'): port → the
+    parameter path; each use of the block puts the length in (reads and writes alike)."""
+
+
+def read_ports(
+    reads: Mapping[str, str], writes: Mapping[str, str]
+) -> tuple[dict[str, ValueType], dict[str, ValueType], dict[str, str]]:
+    """The reads' and writes' types from their short strings, and the ports sized by a
+    parameter (a name read and written has one length)."""
+    sized: dict[str, str] = {}
+    out: list[dict[str, ValueType]] = []
+    for ports in (reads, writes):
+        types = {}
+        for name, text in ports.items():
+            types[name], path = port_type(text)
+            if path is not None:
+                sized[name] = path
+        out.append(types)
+    return out[0], out[1], sized
 
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -46,8 +93,11 @@ def transition_block(
     """Declare a function as a transition block.
 
     `reads` and `writes` map port names to short type strings ('pose', 'float', 'vector[6]',
-    'enum', 'bool', 'int', 'image', 'any'). The function takes the reads and the params as
-    keyword arguments and returns a dict with exactly the `writes` keys. `ensures`, a
+    'enum', 'bool', 'int', 'image', 'any'); 'vector[PARAM]' (or 'vector[PARAM.KEY]') is a
+    vector as long as the parameter says — its value there, a whole number, or the length of
+    a list — checked for each use of the block with that use's parameters. The function
+    takes the reads and the params as keyword arguments and returns a dict with exactly the
+    `writes` keys. `ensures`, a
     condition over the ports (e.g. "0 <= w_e and w_e <= w_max"), is the block's contract:
     `redcube check` assumes its results satisfy it (otherwise they are any values of their
     types), and the tests of the block should show that they do.
@@ -63,14 +113,22 @@ def transition_block(
                 f"declared reads and params {sorted(expected)}"
             )
         defaults = {p: sig.parameters[p].default for p in params}
+        read_types, write_types, sized = read_ports(reads, writes)
+        for port, path in sized.items():
+            if path.split(".")[0] not in params:
+                raise TypeError(
+                    f"block {fn.__qualname__}: port '{port}' is sized by '{path}', "
+                    "which is not one of its params"
+                )
         decl = BlockDecl(
             name=fn.__name__,
-            reads={k: parse_block_type(v) for k, v in reads.items()},
-            writes={k: parse_block_type(v) for k, v in writes.items()},
+            reads=read_types,
+            writes=write_types,
             params=defaults,
             latex=latex,
             doc=inspect.cleandoc(fn.__doc__ or "").split("\n\n")[0].replace("\n", " "),
             ensures=ensures,
+            sized=sized,
         )
         setattr(fn, ATTRIBUTE, decl)
         return fn

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -120,3 +121,9 @@ class SpecError(RedcubeError):
 
 class RunError(RedcubeError):
     """A run stopped because the spec's semantics were violated at run time."""
+
+
+def did_you_mean(name: str, candidates: Iterable[str], prefix: str = "") -> str | None:
+    """'did you mean …?' for the closest candidate (written after `prefix`), or None."""
+    matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f"did you mean '{prefix}{matches[0]}'?" if matches else None

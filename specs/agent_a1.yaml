@@ -34,11 +34,11 @@ devices:
     kind: real_effector
     period_ms: 1
     symbol: E_1
-    meaning: the 6-DOF arm with its two-finger gripper, under joint position servos
+    meaning: the arm with its two-finger gripper, under joint position servos
     inputs:
       m_dp:
         type: vector
-        size: 6
+        size: {device_param: robot.joints}
         unit: rad
         symbol: "m_{d'}"
         meaning: "desired increments of the motor shaft positions"
@@ -50,7 +50,7 @@ devices:
     outputs:
       m_c:
         type: vector
-        size: 6
+        size: {device_param: robot.joints}
         unit: rad
         symbol: "m_c"
         meaning: "current motor shaft positions"
@@ -61,7 +61,19 @@ devices:
         meaning: measured gripper opening
         extension: lets the agent tell a grasp that closed on nothing
     params:
-      gear_ratios: &gear_ratios [100, 100, 100, 100, 100, 100]
+      # The arm, stated once: the plant builds it from this description, and e1_1 reads it
+      # ({device_param: robot}) for its kinematics, its gear ratios, its joints' count
+      # (the vectors' sizes) and the arm's pose at start. An arm of a base pose other than
+      # the world's has its own frame 0 (docs/plant.md).
+      robot:
+        urdf: arm.urdf
+        joints: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint,
+                 wrist_2_joint, wrist_3_joint]
+        fingers: [finger_left_joint, finger_right_joint]
+        tcp: tcp
+        gear_ratios: [100, 100, 100, 100, 100, 100]
+        home: [1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498]
+        base: identity
   R1:
     kind: real_receptor
     period_ms: 40
@@ -395,11 +407,11 @@ agents:
         memory:
           theta_p:
             type: vector
-            size: 6
+            size: {device_param: robot.joints}
             unit: rad
             symbol: \Theta_p
             meaning: previous joint positions (the seed of inverse kinematics); the arm's home pose at start
-            init: [1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498]
+            init: {device_param: robot.home}
           w_p:
             type: float
             unit: m
@@ -445,12 +457,14 @@ agents:
                 blocks:
                   - call: redcube.agents.a1.effector:hold
                     label: no motion
+                    params: {robot: {device_param: robot}}
                 set: {m_dp: m_dp, w_e: w_p}
               - target: y_c
                 blocks:
                   - call: redcube.agents.a1.effector:forward_kinematics
                     label: forward kinematics
                     in: {theta: theta_p}
+                    params: {robot: {device_param: robot}}
                 set: {T_0E_c: T_0E, w_c: x_E.w_c}
           Move:
             meaning: make the commanded motion in n_d steps
@@ -466,14 +480,15 @@ agents:
                       would pile up in the commanded joint positions, which ran 0.3 m from the
                       arm and wound its shoulder to the joint limit
                     in: {m: x_E.m_c}
-                    params: {gear_ratios: *gear_ratios, max_lag_rad: 0.15}
+                    params: {robot: {device_param: robot}, max_lag_rad: 0.15}
                   - call: redcube.agents.a1.effector:inverse_kinematics_step
                     label: share of the motion, inverse kinematics
                     in: {motion: x_c.T_E_dpc, n_d: x_c.n_d, theta_p: theta_s}
-                    params: {iterations: 2, one_step_error: 0.005, damping: 1.0e-9}
+                    params: {robot: {device_param: robot}, iterations: 2, one_step_error: 0.005,
+                             damping: 1.0e-9}
                   - call: redcube.agents.a1.effector:joints_to_motors
                     label: joint to motor conversion
-                    params: {gear_ratios: *gear_ratios}
+                    params: {robot: {device_param: robot}}
                 set: {m_dp: m_dp, w_e: x_c.w_e}
               - target: memory
                 set: {theta_p: theta_d, w_p: x_c.w_e}
@@ -483,7 +498,7 @@ agents:
                   - call: redcube.agents.a1.effector:motors_to_pose
                     label: motor to joint conversion, forward kinematics
                     in: {m: x_E.m_c}
-                    params: {gear_ratios: *gear_ratios}
+                    params: {robot: {device_param: robot}}
                 set: {T_0E_c: T_0E, w_c: x_E.w_c}
 
       r1_1:

@@ -60,19 +60,30 @@ devices:
     period_ms: 1
     meaning: the upstream arm with its gripper; its base is the origin of W
     inputs: &arm_inputs
-      m_dp: {type: vector, size: 6, unit: rad, meaning: desired increments of the motor shaft positions}
+      m_dp: {type: vector, size: {device_param: robot.joints}, unit: rad,
+             meaning: desired increments of the motor shaft positions}
       w_e: {type: float, unit: m, meaning: gripper opening to command}
     outputs: &arm_outputs
-      m_c: {type: vector, size: 6, unit: rad, meaning: current motor shaft positions}
+      m_c: {type: vector, size: {device_param: robot.joints}, unit: rad,
+            meaning: current motor shaft positions}
       w_c: {type: float, unit: m, meaning: measured gripper opening}
-    params: {gear_ratios: &gear_ratios [100, 100, 100, 100, 100, 100]}
+    params:
+      # agent_a1.yaml's arm; each arm's base pose is the plant's (plant.params.arms)
+      robot: &robot
+        urdf: arm.urdf
+        joints: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint,
+                 wrist_2_joint, wrist_3_joint]
+        fingers: [finger_left_joint, finger_right_joint]
+        tcp: tcp
+        gear_ratios: [100, 100, 100, 100, 100, 100]
+        home: [1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498]
   E2:
     kind: real_effector
     period_ms: 1
     meaning: the downstream arm with its gripper; its base 0.9 m down the belt
     inputs: *arm_inputs
     outputs: *arm_outputs
-    params: {gear_ratios: *gear_ratios}
+    params: {robot: *robot}
   R1:
     kind: real_receptor
     period_ms: 40

@@ -25,9 +25,9 @@ is the subsystem's key (`a2.c`), so the last dot of a name ends it.
 from __future__ import annotations
 
 import ast
-import difflib
 from dataclasses import dataclass
 
+from redcube.errors import did_you_mean
 from redcube.expr.bound import Lit, Ref, Var
 from redcube.expr.parse import MAX_LENGTH, And, Cmp, ExprError, New, Node, Not, Or, walk
 from redcube.expr.smt import SUPPORTED
@@ -84,10 +84,6 @@ class _Binder:
         return ExprError(message, getattr(node, "col_offset", 0), hint)
 
     # -- names ---------------------------------------------------------------------------
-    def close(self, name: str, names: list[str]) -> str | None:
-        match = difflib.get_close_matches(name, names, n=1, cutoff=0.6)
-        return f"did you mean '{match[0]}'?" if match else None
-
     def all_names(self) -> list[str]:
         out = []
         for s in self.subs.values():
@@ -156,20 +152,20 @@ class _Binder:
                 raise self.error(
                     f"subsystem {head} has no memory field '{parts[1]}'",
                     node,
-                    self.close(parts[1], list(sub.memory)),
+                    did_you_mean(parts[1], list(sub.memory)),
                 )
             buf = sub.inputs.get(parts[1])
             if buf is None:
                 raise self.error(
                     f"subsystem {head} has no input buffer '{parts[1]}'",
                     node,
-                    self.close(parts[1], list(sub.inputs)),
+                    did_you_mean(parts[1], list(sub.inputs)),
                 )
             if parts[2] not in buf.fields:
                 raise self.error(
                     f"input buffer {head}.{parts[1]} has no field '{parts[2]}'",
                     node,
-                    self.close(parts[2], list(buf.fields)),
+                    did_you_mean(parts[2], list(buf.fields)),
                 )
             vtype = buf.fields[parts[2]].vtype
             self.tracked(vtype, text, node)
@@ -198,13 +194,15 @@ class _Binder:
                     f"device {head} has no {what} '{parts[1]}': a property reads what a real "
                     "effector was last commanded",
                     node,
-                    self.close(parts[1], list(device.inputs)),
+                    did_you_mean(parts[1], list(device.inputs)),
                 )
             vtype = device.inputs[parts[1]].vtype
             self.tracked(vtype, text, node)
             return Var(node.col_offset, Ref("device", head, parts[1], vtype))
         raise self.error(
-            f"unknown name '{text}'", node, self.close(text, self.all_names()) or self.agent_hint()
+            f"unknown name '{text}'",
+            node,
+            did_you_mean(text, self.all_names()) or self.agent_hint(),
         )
 
     @property
@@ -241,7 +239,7 @@ class _Binder:
         if expect is not None and expect.kind == "enum" and name in expect.values:
             return Lit(node.col_offset, name, expect)
         raise self.error(
-            f"unknown name '{name}'", node, self.close(name, [*self.ports, *self.params])
+            f"unknown name '{name}'", node, did_you_mean(name, [*self.ports, *self.params])
         )
 
     def arith(self, node: ast.BinOp) -> Node:
@@ -279,7 +277,7 @@ class _Binder:
             raise self.error(
                 f"'{name}' is not a value of {expect}",
                 node,
-                hint=self.close(name, list(expect.values))
+                hint=did_you_mean(name, list(expect.values))
                 or f"its values: {', '.join(expect.values)}",
             )
         if name in self.subs:
@@ -289,7 +287,9 @@ class _Binder:
                 node,
             )
         raise self.error(
-            f"unknown name '{name}'", node, self.close(name, self.all_names()) or self.agent_hint()
+            f"unknown name '{name}'",
+            node,
+            did_you_mean(name, self.all_names()) or self.agent_hint(),
         )
 
     # -- the tree ------------------------------------------------------------------------
@@ -413,7 +413,7 @@ class _Binder:
                 "'in' tells a subsystem's active behaviour: SUBSYSTEM in BEHAVIOUR"
                 + (" (SUBSYSTEM is AGENT.SUBSYSTEM)" if self.multi else ""),
                 node,
-                self.close(key, list(self.subs)) if key else None,
+                did_you_mean(key, list(self.subs)) if key else None,
             )
         sub = self.subs[key]
         items = right.elts if isinstance(right, (ast.Tuple, ast.List, ast.Set)) else [right]
@@ -426,7 +426,7 @@ class _Binder:
                 raise self.error(
                     f"{sub.key} has no behaviour '{shown}'",
                     item,
-                    self.close(shown, list(sub.behaviours))
+                    did_you_mean(shown, list(sub.behaviours))
                     or f"its behaviours: {', '.join(sub.behaviours)}",
                 )
             options.append(Cmp(node.col_offset, "==", active, Lit(item.col_offset, item.id, vtype)))

@@ -9,12 +9,12 @@ attributes `memory`, `inputs`, `fresh`, `steps`, `t` and `locals`.
 
 from __future__ import annotations
 
-import difflib
 import operator
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from redcube.errors import did_you_mean
 from redcube.expr.parse import And, Cmp, Const, ExprError, Name, New, Node, Not, Or, walk
 from redcube.spec.types import ValueType, kind_of
 
@@ -69,14 +69,14 @@ class Scope:
                 raise ExprError(
                     f"'{name}' is not an input buffer",
                     col,
-                    hint=self._close(name, list(self.inputs)),
+                    hint=did_you_mean(name, list(self.inputs)),
                 )
             fields = self.inputs[name]
             if fld not in fields:
                 raise ExprError(
                     f"input buffer '{name}' has no field '{fld}'",
                     col,
-                    hint=self._close(fld, list(fields)),
+                    hint=did_you_mean(fld, list(fields)),
                 )
             return Ref("input", name, fld, fields[fld])
         if name in self.locals:
@@ -91,12 +91,7 @@ class Scope:
                 col,
                 hint=f"use new({name}) or {name}.FIELD",
             )
-        raise ExprError(f"unknown name '{name}'", col, hint=self._close(name, self.names()))
-
-    @staticmethod
-    def _close(name: str, candidates: list[str]) -> str | None:
-        match = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
-        return f"did you mean '{match[0]}'?" if match else None
+        raise ExprError(f"unknown name '{name}'", col, hint=did_you_mean(name, self.names()))
 
 
 @dataclass(frozen=True)

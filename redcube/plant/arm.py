@@ -1,4 +1,5 @@
-"""The real effector E1: the six-joint arm and its two-finger gripper in PyBullet.
+"""The real effector E1: the arm and its two-finger gripper in PyBullet, as its robot
+description says (URDF, arm joints in motor order, the two finger joints, TCP frame).
 
 Interface (the only channel to the agent): it takes desired motor-shaft position
 increments `m_dp` (motor rad; motor = joint angle × gear ratio) and a gripper opening
@@ -9,7 +10,8 @@ reference follows the command no faster than each joint's speed limit, and PyBul
 position servo tracks the reference with the joint's rated effort. The fingers work the
 same way (their reference moves at the finger speed) and are coupled by a JOINT_GEAR
 constraint, because PyBullet ignores <mimic> and two uncoupled position-controlled
-fingers leave a grasped cube off centre.
+fingers leave a grasped cube off centre. The largest opening is the sum of the two finger
+joints' upper limits.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 
-from redcube.plant.config import MAX_OPENING_M, ArmConfig
+from redcube.plant.config import ArmConfig
 
 
 def joint_map(client: int, body: int) -> dict[str, int]:
@@ -48,29 +50,39 @@ class Arm:
             basePosition=cfg.base.xyz,
             baseOrientation=p.getQuaternionFromEuler(cfg.base.rpy),
             useFixedBase=True,
-            flags=p.URDF_USE_INERTIA_FROM_FILE,
+            flags=p.URDF_USE_INERTIA_FROM_FILE if cfg.inertia == "urdf" else 0,
             physicsClientId=client,
         )
         names = joint_map(client, self.body)
         self.joints = [names[n] for n in cfg.joint_names]
         self.fingers = [names[n] for n in cfg.finger_joint_names]
         self.tcp_link = link_index(client, self.body, cfg.tcp_frame)
+        offset = cfg.tcp_offset
+        self.tcp_offset = (
+            None
+            if offset == type(offset)()
+            else (np.array(offset.xyz, dtype=float), offset.rotation())
+        )
         info = [p.getJointInfo(self.body, j, physicsClientId=client) for j in self.joints]
         self.lower = np.array([i[8] for i in info])
         self.upper = np.array([i[9] for i in info])
         self.effort = np.array([i[10] for i in info])
         self.max_speed = np.array([i[11] for i in info])
+        self.nq = len(self.joints)
+        self.max_opening = float(
+            sum(p.getJointInfo(self.body, j, physicsClientId=client)[9] for j in self.fingers)
+        )
         self.gear = np.array(cfg.gear_ratios, dtype=float)
         self.q_cmd = np.clip(np.array(cfg.home_q, dtype=float), self.lower, self.upper)
         self.q_ref = self.q_cmd.copy()
-        self.w_cmd = MAX_OPENING_M
-        self.w_ref = MAX_OPENING_M
-        self._pending = np.zeros(6)
+        self.w_cmd = self.max_opening
+        self.w_ref = self.max_opening
+        self._pending = np.zeros(self.nq)
         self._max_step = self.max_speed * dt
         self._servoed = [*self.joints, *self.fingers]
         self._forces = (*self.effort.tolist(), cfg.finger_force_n, cfg.finger_force_n)
-        self._kp = (cfg.position_gain,) * 8
-        self._kd = (cfg.velocity_gain,) * 8
+        self._kp = (cfg.position_gain,) * (self.nq + 2)
+        self._kd = (cfg.velocity_gain,) * (self.nq + 2)
         self._sent: tuple[float, ...] = ()
         self._sent_velocities: tuple[float, ...] = ()
         self._queued = False  # increments wait in _pending
@@ -113,17 +125,17 @@ class Arm:
 
     def command(self, m_dp: np.ndarray, w_e: float) -> None:
         """Queue motor increments (summed until the next step) and the latest opening."""
-        m_dp = np.asarray(m_dp, dtype=float).reshape(6)
+        m_dp = np.asarray(m_dp, dtype=float).reshape(self.nq)
         if not np.all(np.isfinite(m_dp)) or not np.isfinite(w_e):
             raise ValueError("effector command must be finite")
         if m_dp.any():
             self._pending += m_dp
             self._queued = True
-        self.w_cmd = float(min(max(w_e, 0.0), MAX_OPENING_M))
+        self.w_cmd = float(min(max(w_e, 0.0), self.max_opening))
 
     def actuate(self) -> None:
         """Apply the queued command and set the servo targets for the coming step: one call
-        for all eight joints, and none when the targets are those already set (at rest)."""
+        for all the joints, and none when the targets are those already set (at rest)."""
         if not self._queued and self._settled and self.w_ref == self.w_cmd:
             return  # PyBullet's motors keep their targets from step to step
         if self._queued:
@@ -185,8 +197,9 @@ class Arm:
     def read(self) -> dict[str, np.ndarray | float]:
         """The real effector's output: motor positions m_c and opening w_c (one query)."""
         states = p.getJointStates(self.body, self._servoed, physicsClientId=self.client)
-        m_c = np.array([s[0] for s in states[:6]]) * self.gear
-        return {"m_c": m_c, "w_c": float(states[6][0] + states[7][0])}
+        n = self.nq
+        m_c = np.array([s[0] for s in states[:n]]) * self.gear
+        return {"m_c": m_c, "w_c": float(states[n][0] + states[n + 1][0])}
 
     def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Ground-truth TCP position and 3x3 rotation in world frame 0."""
@@ -194,4 +207,7 @@ class Arm:
             self.body, self.tcp_link, computeForwardKinematics=1, physicsClientId=self.client
         )
         rot = np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        if self.tcp_offset is not None:
+            xyz, offset = self.tcp_offset
+            return np.array(state[4]) + rot @ xyz, rot @ offset
         return np.array(state[4]), rot

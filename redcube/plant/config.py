@@ -21,10 +21,26 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 ASSETS = Path(__file__).resolve().parent / "assets"
 ARM_URDF = ASSETS / "arm.urdf"
+PYBULLET_DATA = "pybullet_data:"
+"""A URDF named `pybullet_data:PATH` is the file PATH of PyBullet's data folder."""
+
+
+def resolve_urdf(name: str) -> str:
+    """The file a robot description's `urdf` names: an absolute path; `pybullet_data:PATH`, a
+    file of PyBullet's data folder (e.g. `pybullet_data:franka_panda/panda.urdf`); or else a
+    file of the cell's assets (`arm.urdf`, the reference arm)."""
+    if name.startswith(PYBULLET_DATA):
+        import pybullet_data
+
+        return str(Path(pybullet_data.getDataPath()) / name[len(PYBULLET_DATA) :])
+    path = Path(name)
+    return str(path if path.is_absolute() else ASSETS / path)
+
+
 JOINT_NAMES = (
     "shoulder_pan_joint",
     "shoulder_lift_joint",
@@ -39,7 +55,6 @@ MAX_OPENING_M = 0.085
 """Largest gripper opening: both fingers at their 0.0425 m limit."""
 
 Vec3 = tuple[float, float, float]
-Vec6 = tuple[float, float, float, float, float, float]
 
 
 class _Strict(BaseModel):
@@ -74,17 +89,26 @@ class Pose(_Strict):
 
 
 class ArmConfig(_Strict):
-    """The real effector: base pose, motor gearing, servo tuning, gripper force."""
+    """The real effector: its robot description (URDF, arm joints in motor order, fingers,
+    TCP frame and its offset, gear ratios, home joint angles, base pose), servo tuning,
+    gripper force."""
 
     base: Pose = Pose()
     urdf_path: str = str(ARM_URDF)
     joint_names: tuple[str, ...] = JOINT_NAMES
     finger_joint_names: tuple[str, str] = FINGER_JOINT_NAMES
     tcp_frame: str = TCP_FRAME
-    gear_ratios: Vec6 = (100.0, 100.0, 100.0, 100.0, 100.0, 100.0)
-    home_q: Vec6 = (1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498)
+    tcp_offset: Pose = Pose()
+    """The TCP's pose in the frame of the link `tcp_frame` names (identity: that link is the
+    TCP): how a TCP is put on an arm whose URDF has none where the gripper grasps."""
+    gear_ratios: tuple[float, ...] = (100.0, 100.0, 100.0, 100.0, 100.0, 100.0)
+    home_q: tuple[float, ...] = (1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498)
     """Joint angles (rad) at start: TCP at (-0.05, 0.40, 0.30) pointing down, its x along
     world +x, just downstream of the camera's view so the arm does not occlude it."""
+    inertia: Literal["urdf", "shapes"] = "urdf"
+    """The links' inertia tensors: the URDF's, or PyBullet's from each link's collision
+    shapes and mass (`shapes`: for a URDF whose inertias are placeholders, such as
+    pybullet_data's Panda, 0.1 kg·m² on every link, which no 12 N·m wrist turns in time)."""
     position_gain: float = Field(default=0.3, gt=0.0, le=1.0)
     velocity_gain: float = Field(default=1.0, ge=0.0, le=2.0)
     finger_force_n: float = Field(default=20.0, gt=0.0, le=200.0)
@@ -96,13 +120,47 @@ class ArmConfig(_Strict):
     gear_erp: float = Field(default=0.1, gt=0.0, le=1.0)
     gear_max_force_n: float = Field(default=20.0, gt=0.0, le=500.0)
 
+    @field_validator("urdf_path")
+    @classmethod
+    def _resolved(cls, value: str) -> str:
+        return resolve_urdf(value)
+
     @model_validator(mode="after")
     def _check(self) -> ArmConfig:
-        if len(self.joint_names) != 6:
-            raise ValueError("joint_names: the arm has six joints")
+        n = len(self.joint_names)
+        if not 1 <= n <= 12 or len(set(self.joint_names)) != n:
+            raise ValueError("joint_names: one to twelve distinct joints")
+        if len(self.gear_ratios) != n:
+            raise ValueError(f"gear_ratios: one per joint ({n}), not {len(self.gear_ratios)}")
+        if len(self.home_q) != n:
+            raise ValueError(f"home_q: one angle per joint ({n}), not {len(self.home_q)}")
         if any(g <= 0 for g in self.gear_ratios):
             raise ValueError("gear_ratios: every ratio must be positive")
+        problem = urdf_problem(
+            self.urdf_path, (*self.joint_names, *self.finger_joint_names), self.tcp_frame
+        )
+        if problem:
+            raise ValueError(problem)
         return self
+
+
+def urdf_problem(path: str, joints: tuple[str, ...], link: str) -> str | None:
+    """What is wrong with a URDF for these joints and this TCP link (read as XML, nothing
+    loaded), or None."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        return f"urdf: cannot read {path}: {exc}"
+    have_joints = {j.get("name") for j in root.iter("joint")}
+    have_links = {k.get("name") for k in root.iter("link")}
+    missing = [j for j in joints if j not in have_joints]
+    if missing:
+        return f"urdf: {Path(path).name} has no joint {', '.join(missing)}"
+    if link not in have_links:
+        return f"urdf: {Path(path).name} has no link {link!r} (the TCP frame)"
+    return None
 
 
 class BeltConfig(_Strict):
@@ -235,7 +293,7 @@ class CellConfig(_Strict):
 
     @property
     def joint_names(self) -> tuple[str, ...]:
-        """The six arm joints in motor order (m_c[i] belongs to joint_names[i])."""
+        """The arm joints in motor order (m_c[i] belongs to joint_names[i])."""
         return self.arm.joint_names
 
 

@@ -4,8 +4,14 @@ Devices: the arm `E1` (a real effector: takes motor increments `m_dp` and a grip
 `w_e`, reports motor positions `m_c` and the measured opening `w_c`) and the camera `R1` (a
 real receptor: gives `image`, its shape from R1's `width` and `height`). The spec names the
 scenario file and the cell's parameters (`plant.params`, as `redcube.plant.CellConfig`
-keys); the devices' own parameters (E1's gear ratios, R1's image size, field of view and
-pose) override the cell's, so one spec file describes the whole system.
+keys); the devices' own parameters (E1's robot description, R1's image size, field of view
+and pose) override the cell's, so one spec file describes the whole system.
+
+E1's `robot` is the arm's description, the one place the spec states it: `urdf`, `joints`
+(the arm joints in motor order: the length of `m_dp` and `m_c`), `fingers`, `tcp` (the TCP
+frame: a link, and `tcp_offset`, the TCP's pose in it), `gear_ratios`, `home` (the joint
+angles at start) and `base` (its pose in the world);
+the effector's blocks read the same parameter (`{device_param: robot}`).
 
 `plant.params.arms` and `plant.params.cameras` name several arms (each with its base pose
 and its own container) and several cameras instead: every one is a device of that name,
@@ -38,7 +44,23 @@ from redcube.plants.base import (
 )
 from redcube.runtime.observe import RunView, camera_reports
 
-ARM_PARAMS = {"gear_ratios": "motor turns per joint turn, one per joint"}
+ARM_PARAMS = {
+    "robot": "the arm's description: urdf, joints, fingers, tcp, tcp_offset, gear_ratios, "
+    "home, base, inertia",
+}
+ROBOT_KEYS = {
+    "urdf": "urdf_path",
+    "joints": "joint_names",
+    "fingers": "finger_joint_names",
+    "tcp": "tcp_frame",
+    "tcp_offset": "tcp_offset",
+    "gear_ratios": "gear_ratios",
+    "home": "home_q",
+    "base": "base",
+    "inertia": "inertia",
+}
+"""The robot description's keys, and the cell's arm settings they are."""
+ARM_FIELDS = {v: k for k, v in ROBOT_KEYS.items()}
 CAMERA_PARAMS = {
     "width": "image width (px)",
     "height": "image height (px)",
@@ -66,11 +88,12 @@ class ConveyorCellPlant(Plant):
         arms, cameras = device_names(params)
         out: dict[str, DeviceDecl] = {}
         for name in arms:
+            nq = _joint_count(params, name, spec_devices.get(name))
             out[name] = effector(
-                {"m_dp": channel("vector", "rad", size=6), "w_e": channel("float", "m")},
-                {"m_c": channel("vector", "rad", size=6), "w_c": channel("float", "m")},
+                {"m_dp": channel("vector", "rad", size=nq), "w_e": channel("float", "m")},
+                {"m_c": channel("vector", "rad", size=nq), "w_c": channel("float", "m")},
                 params=ARM_PARAMS,
-                meaning="the 6-DOF arm with its two-finger gripper",
+                meaning=f"the {nq}-joint arm with its two-finger gripper",
             )
         for name in cameras:
             width, height = _image_size(params, name, spec_devices.get(name))
@@ -281,6 +304,21 @@ def _image_size(params: Mapping[str, Any], name: str, device: SpecDevice | None)
     return width, height
 
 
+def _joint_count(params: Mapping[str, Any], name: str, device: SpecDevice | None) -> int:
+    """An arm's joints: its device's robot description's, else the cell's, else six."""
+    from redcube.plant.config import JOINT_NAMES
+
+    arms = params.get("arms")
+    entry = arms.get(name) if isinstance(arms, Mapping) else params.get("arm")
+    count = len(JOINT_NAMES)
+    if isinstance(entry, Mapping) and isinstance(entry.get("joint_names"), list):
+        count = len(entry["joint_names"]) or count
+    robot = device.params.get("robot") if device is not None else None
+    if isinstance(robot, Mapping) and isinstance(robot.get("joints"), list):
+        count = len(robot["joints"]) or count
+    return count
+
+
 def cell_params(request: PlantRequest) -> dict[str, Any]:
     """The CellConfig data the spec describes: plant.params, then the devices' parameters."""
     from redcube.plant.config import device_names
@@ -289,11 +327,13 @@ def cell_params(request: PlantRequest) -> dict[str, Any]:
     arm_names, camera_names = device_names(data)
     for name in arm_names:
         arm = request.devices.get(name)
-        if arm is None or "gear_ratios" not in arm.params:
+        robot = arm.params.get("robot") if arm is not None else None
+        if not isinstance(robot, Mapping):
             continue
         entry = _entry(data, "arms", name, "arm")
         if entry is not None:
-            entry["gear_ratios"] = arm.params["gear_ratios"]
+            for key, value in robot.items():
+                entry[ROBOT_KEYS.get(key, f"robot.{key}")] = copy.deepcopy(value)
     for name in camera_names:
         device = request.devices.get(name)
         if device is None:
@@ -351,6 +391,22 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
                 )
                 problems.append(Problem(where, f"camera pose: {exc}"))
                 return None, problems
+    for name, arm, at in _arm_entries(data):
+        for key, robot_key in (("base", "base"), ("tcp_offset", "tcp_offset")):
+            if not isinstance(arm, dict) or not isinstance(arm.get(key), dict | str):
+                continue
+            try:
+                arm[key] = _urdf_pose(arm[key])
+            except ValueError as exc:
+                device = request.devices.get(name)
+                robot = device.params.get("robot") if device is not None else None
+                where = (
+                    ("devices", name, "params", "robot", robot_key)
+                    if isinstance(robot, Mapping) and robot_key in robot
+                    else ("plant", "params", *at, key)
+                )
+                problems.append(Problem(where, f"arm {robot_key}: {exc}"))
+                return None, problems
     bad = _non_finite(data)
     if bad is not None:
         problems.append(Problem(_spec_path(request, bad), "a number here is not finite"))
@@ -370,6 +426,14 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
             )
         )
     return (None if problems else config), problems
+
+
+def _arm_entries(data: dict[str, Any]) -> list[tuple[str, Any, tuple[str, ...]]]:
+    """(device name, cell parameters, where in plant.params) of every arm."""
+    arms = data.get("arms")
+    if isinstance(arms, dict):
+        return [(name, a, ("arms", name)) for name, a in arms.items()]
+    return [("E1", data.get("arm"), ("arm",))]
 
 
 def _non_finite(data: Any, at: tuple[Any, ...] = ()) -> tuple[Any, ...] | None:
@@ -400,14 +464,20 @@ def _spec_path(request: PlantRequest, loc: tuple[Any, ...]) -> tuple[str | int, 
         device = request.devices.get(str(loc[1]))
         if device is not None and loc[2] in device.params:
             return ("devices", str(loc[1]), "params", *loc[2:])
-    if loc[:2] == ("arm", "gear_ratios"):
-        device = request.devices.get("E1")
-        if device is not None and "gear_ratios" in device.params:
-            return ("devices", "E1", "params", *loc[1:])
-    if loc[:1] == ("arms",) and len(loc) > 2 and loc[2] == "gear_ratios":
-        device = request.devices.get(str(loc[1]))
-        if device is not None and "gear_ratios" in device.params:
-            return ("devices", str(loc[1]), "params", *loc[2:])
+    arm = (
+        ("E1", loc[1:])
+        if loc[:1] == ("arm",) and len(loc) > 1
+        else (str(loc[1]), loc[2:])
+        if loc[:1] == ("arms",) and len(loc) > 2
+        else None
+    )
+    if arm is not None:
+        name, rest = arm
+        device = request.devices.get(name)
+        robot = device.params.get("robot") if device is not None else None
+        key = ARM_FIELDS.get(str(rest[0]), str(rest[0]).removeprefix("robot."))
+        if isinstance(robot, Mapping) and key in robot:
+            return ("devices", name, "params", "robot", key, *rest[1:])
     return ("plant", "params", *loc)
 
 
@@ -418,6 +488,9 @@ def _message(error: Mapping[str, Any]) -> str:
     text = type_message(str(error.get("type")), error.get("input")) or str(error["msg"])
     text = text.removeprefix("Value error, ")
     if error.get("type") == "extra_forbidden":
+        if ".robot." in f".{where}":
+            key = where.split("robot.", 1)[1]
+            return f"the robot description has no key '{key}' (it has {', '.join(ROBOT_KEYS)})"
         return f"the conveyor cell has no parameter '{where}'"
     return f"cell parameter {where}: {text}"
 

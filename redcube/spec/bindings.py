@@ -15,7 +15,6 @@ declaration, so a spec cannot make redcube call an arbitrary function.
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import importlib.machinery
 import importlib.metadata
@@ -27,6 +26,7 @@ from types import ModuleType
 from typing import Any
 
 from redcube.blocks import BlockDecl, declaration
+from redcube.errors import did_you_mean
 
 _BINDING = re.compile(
     r"^([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*):([A-Za-z_][A-Za-z0-9_]*)$"
@@ -70,10 +70,9 @@ def resolve_binding(
     module = import_module(module_name, spec_dir, "block")
     if not hasattr(module, attr):
         names = [n for n, v in vars(module).items() if declaration(v) is not None]
-        close = difflib.get_close_matches(attr, names, n=1, cutoff=0.6)
         raise BindingError(
             f"binding '{call}' does not resolve: module '{module_name}' has no block '{attr}'",
-            hint=f"did you mean '{module_name}:{close[0]}'?" if close else None,
+            hint=did_you_mean(attr, names, prefix=f"{module_name}:"),
         )
     fn = getattr(module, attr)
     decl = declaration(fn)
@@ -113,10 +112,9 @@ def _static_block(call: str, module_name: str, attr: str, path: Path) -> BlockDe
     try:
         decl = read_block(path, attr)
     except KeyError:
-        close = difflib.get_close_matches(attr, names_defined(path), n=1, cutoff=0.6)
         raise BindingError(
             f"binding '{call}' does not resolve: module '{module_name}' has no block '{attr}'",
-            hint=f"did you mean '{module_name}:{close[0]}'?" if close else None,
+            hint=did_you_mean(attr, names_defined(path), prefix=f"{module_name}:"),
         ) from None
     except StaticError as exc:
         raise BindingError(f"block '{call}': {exc.message}", hint=exc.hint) from None

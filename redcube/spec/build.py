@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
 
+from redcube.blocks import size_from_params
 from redcube.errors import LINE_BREAK, Diagnostic, Location
 from redcube.expr.bound import Ref, Scope, bind
 from redcube.expr.parse import And, Cmp, ExprError, Name, New, Node, Not, Or, parse_predicate
@@ -1037,8 +1038,10 @@ class BehaviourBuilder:
                 hint="give one of them an 'id'",
             )
         self.block_ids.add(block_id)
-        inputs = self.block_inputs(bm, decl, path)
         params = self.block_params(bm, decl, path)
+        if params is not None and decl.sized:
+            decl = self.sized(bm, decl, params, path)
+        inputs = self.block_inputs(bm, decl, path)
         outputs = self.block_outputs(bm, decl, path, block_id)
         if inputs is None or params is None or outputs is None:
             return None
@@ -1055,6 +1058,27 @@ class BehaviourBuilder:
             bm.extension,
             self.b.doc.locate(path),
         )
+
+    def sized(self, bm: BlockModel, decl: Any, params: Mapping[str, Any], path: P) -> Any:
+        """The block's declaration for this use: each port sized by a parameter
+        ('vector[robot.joints]') given the length this use's parameters say."""
+        ports: dict[str, dict[str, ValueType]] = {
+            "reads": dict(decl.reads),
+            "writes": dict(decl.writes),
+        }
+        for port, size_path in decl.sized.items():
+            size = size_from_params(size_path, params)
+            if isinstance(size, str):
+                where = path + ("params", size_path.split(".")[0])
+                self.b.error(
+                    where if size_path.split(".")[0] in (bm.params or {}) else path + ("call",),
+                    f"block '{bm.call}': port '{port}' is a vector[{size_path}], but {size}",
+                )
+                continue
+            for table in ports.values():
+                if port in table:
+                    table[port] = dataclasses.replace(table[port], size=size)
+        return dataclasses.replace(decl, reads=ports["reads"], writes=ports["writes"])
 
     def no_undeclared(
         self,

@@ -10,6 +10,7 @@ from redcube.errors import Diagnostic, Location, SpecError
 from redcube.spec import ir
 from redcube.spec.build import Builder
 from redcube.spec.check import check_system
+from redcube.spec.devparams import bind_device_params
 from redcube.spec.model import SpecModel
 from redcube.spec.source import LocatedDoc, load_yaml, validate_model
 from redcube.spec.templates import ExpandedDoc, expand, unfold
@@ -69,6 +70,7 @@ def check_doc(doc: LocatedDoc, *, load_code: bool = False) -> CheckResult:
     """Build and check a spec already read (a file, or an overridden variant of one)."""
     try:
         doc = expand(doc)  # templates and instances (redcube.spec.templates)
+        doc = bind_device_params(doc)  # {device_param: ...} (redcube.spec.devparams)
         model = validate_model(SpecModel, doc)
     except SpecError as exc:
         return CheckResult(doc.file, None, sorted_diagnostics(unfold(exc.diagnostics)))

@@ -9,12 +9,11 @@ quickly and in bounded memory.
 from __future__ import annotations
 
 import codecs
-import difflib
 import json
 import re
 import types
 import typing
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
@@ -22,7 +21,7 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError
+from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError, did_you_mean
 
 MAX_FILE_BYTES = 2 * 1024 * 1024
 """Files larger than this are refused before parsing (a spec is a few hundred lines)."""
@@ -479,12 +478,6 @@ def load_yaml(path: str | Path, *, what: str = "spec") -> LocatedDoc:
             ]
         )
     return doc
-
-
-def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
-    """'did you mean …?' for a close candidate, or None."""
-    matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
-    return f"did you mean '{matches[0]}'?" if matches else None
 
 
 M = TypeVar("M", bound=BaseModel)

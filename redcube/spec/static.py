@@ -15,8 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from redcube.blocks import BlockDecl
-from redcube.spec.types import parse_block_type
+from redcube.blocks import BlockDecl, read_ports
 
 MAX_SOURCE_BYTES = 2 * 1024 * 1024
 MAX_IMPORT_DEPTH = 5
@@ -167,17 +166,25 @@ def _block_decl(node: ast.FunctionDef, kwargs: dict[str, Any], where: Path) -> B
         if kw_default is not None:
             defaults[arg.arg] = _default(kw_default)
     try:
-        return BlockDecl(
-            name=name,
-            reads={k: parse_block_type(v) for k, v in reads.items()},
-            writes={k: parse_block_type(v) for k, v in writes.items()},
-            params={p: defaults.get(p, inspect.Parameter.empty) for p in params},
-            latex=latex,
-            doc=inspect.cleandoc(ast.get_docstring(node) or "").split("\n\n")[0].replace("\n", " "),
-            ensures=kwargs.get("ensures") if isinstance(kwargs.get("ensures"), str) else None,
-        )
+        read_types, write_types, sized = read_ports(reads, writes)
     except ValueError as exc:
         raise StaticError(f"block '{name}' in {where.name}: {exc}") from None
+    for port, path in sized.items():
+        if path.split(".")[0] not in params:
+            raise StaticError(
+                f"block '{name}' in {where.name}: port '{port}' is sized by '{path}', "
+                "which is not one of its params"
+            )
+    return BlockDecl(
+        name=name,
+        reads=read_types,
+        writes=write_types,
+        params={p: defaults.get(p, inspect.Parameter.empty) for p in params},
+        latex=latex,
+        doc=inspect.cleandoc(ast.get_docstring(node) or "").split("\n\n")[0].replace("\n", " "),
+        ensures=kwargs.get("ensures") if isinstance(kwargs.get("ensures"), str) else None,
+        sized=sized,
+    )
 
 
 def _default(node: ast.AST) -> Any:

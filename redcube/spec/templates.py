@@ -151,6 +151,8 @@ def source_schema() -> dict[str, Any]:
     that any value may be a text holding a `${PARAM}`, and a mapping's keys may too."""
     schema = SourceSpecModel.model_json_schema(by_alias=True)
     defs = schema["$defs"]
+    size = defs["FieldModel"]["properties"]["size"]  # or a device parameter's length
+    defs["FieldModel"]["properties"]["size"] = {"anyOf": [size, _DEVICE_PARAM]}
     for name in list(defs):
         defs[f"Templated{name}"] = _templated(defs[name])
     body = defs["TemplateModel"]["properties"]
@@ -161,6 +163,15 @@ def source_schema() -> dict[str, Any]:
     body["devices"]["anyOf"][0] = {"type": "object", "additionalProperties": {
         "$ref": "#/$defs/TemplatedDeviceModel"}}
     return schema
+
+
+_DEVICE_PARAM = {
+    "type": "object",
+    "properties": {"device_param": {"type": "string"}},
+    "required": ["device_param"],
+    "additionalProperties": False,
+    "description": "a device parameter's value (redcube.spec.devparams)",
+}
 
 
 def _templated(node: Any) -> Any:

@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from redcube.plant import ConveyorCell
-from redcube.plant.kinematics import ArmModel
+from redcube.agents.a1.kinematics import ArmModel
 
 DT = 0.001
 DOWN = np.diag([1.0, -1.0, -1.0])
@@ -70,7 +70,7 @@ class Servo:
             rot_err = rot_err * (limit / angle)
         twist = np.concatenate([current.rotation.T @ move, rot_err])
         jac = self.arm.tcp_jacobian(self.q)
-        dq = np.linalg.solve(jac.T @ jac + 1e-6 * np.eye(6), jac.T @ twist)
+        dq = np.linalg.solve(jac.T @ jac + 1e-6 * np.eye(jac.shape[1]), jac.T @ twist)
         self.q = self.q + dq
         self.cell.apply_effector(dq * self.gear, self.opening, self.device)
         self.cell.step()

@@ -7,7 +7,7 @@ import pybullet as p
 
 from redcube.plant import CellConfig
 from redcube.plant.arm import joint_map, link_index
-from redcube.plant.kinematics import ArmModel
+from redcube.agents.a1.kinematics import ArmModel
 
 
 def _pybullet_frame(cell, q: np.ndarray, opening: float) -> tuple[np.ndarray, np.ndarray]:
@@ -43,8 +43,8 @@ def test_every_link_frame_agrees(make_cell) -> None:
     cell = make_cell()
     model = ArmModel.from_config(cell.config)
     q = np.array([0.3, -1.1, 1.4, -0.7, 0.9, 2.0])
-    _pybullet_frame(cell, q, 0.05)
-    pin.framesForwardKinematics(model.model, model.data, model.full_q(q, 0.05))
+    _pybullet_frame(cell, q, 0.0)  # the model's fingers are locked at 0
+    pin.framesForwardKinematics(model.model, model.data, q)
     for frame in model.model.frames:
         if frame.type != pin.FrameType.BODY or frame.name == "base_link":
             continue

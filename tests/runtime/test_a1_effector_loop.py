@@ -11,8 +11,10 @@ from redcube.runtime.compiled import SubsystemRunner
 from redcube.spec.load import load_spec
 from tests.conftest import SPECS
 
-E1 = load_spec(SPECS / "agent_a1.yaml").subsystem("e1_1")
+SYSTEM = load_spec(SPECS / "agent_a1.yaml")
+E1 = SYSTEM.subsystem("e1_1")
 HOME = E1.memory["theta_p"].init
+ROBOT = SYSTEM.devices["E1"].params["robot"]
 
 
 @settings(max_examples=25, deadline=None)
@@ -49,7 +51,7 @@ def test_move_makes_the_commanded_motion_in_n_d_shares():
     runner = SubsystemRunner(E1, check_contracts=True)
     from redcube.agents.a1.kinematics import arm_model
 
-    arm = arm_model()
+    arm = arm_model(ROBOT)
     start = arm.fk(HOME)
     motion = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.03), np.array([0.01, 0.0, -0.005]))
     runner.deliver("x_c", {"T_E_dpc": motion, "n_d": 10, "w_e": 0.05})

@@ -4,9 +4,17 @@ Move makes one command's motion in n_d steps: each step takes the n_d-th share o
 motion on SE(3) (`exp6(log6(motion) / n_d)`) from where the previous step aimed, solves
 inverse kinematics for it by damped least squares warm-started from Θ_p, and converts the
 joint change to motor shaft increments with the gear ratios.
+
+Every block here takes the arm's description as its parameter `robot` — the real effector's
+own (`robot: {device_param: robot}` in the spec): its URDF, joints and TCP frame for the
+kinematics, its gear ratios for the motors; a port `vector[robot.joints]` has one element
+per joint.
 """
 
 from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -22,39 +30,41 @@ def _is_identity(motion: pin.SE3) -> bool:
 _EYE3 = np.eye(3)
 
 
-def _gears(gear_ratios: list[float]) -> np.ndarray:
-    gears = np.asarray(gear_ratios, dtype=float)
-    if gears.shape != (6,) or not gears.all():
-        raise ValueError("gear_ratios must be six non-zero numbers")
+def _gears(robot: Mapping[str, Any]) -> np.ndarray:
+    gears = np.asarray(robot["gear_ratios"], dtype=float)
+    if gears.shape != (len(robot["joints"]),) or not gears.all():
+        raise ValueError("gear_ratios must be one non-zero number per joint")
     return gears
 
 
-@transition_block(reads={}, writes={"m_dp": "vector[6]"}, latex=r"m_{d'} = 0")
-def hold() -> dict[str, np.ndarray]:
+@transition_block(
+    reads={}, writes={"m_dp": "vector[robot.joints]"}, params=("robot",), latex=r"m_{d'} = 0"
+)
+def hold(robot: Mapping[str, Any]) -> dict[str, np.ndarray]:
     """No motion: zero motor increments."""
-    return {"m_dp": np.zeros(6)}
+    return {"m_dp": np.zeros(len(robot["joints"]))}
 
 
 @transition_block(
-    reads={"theta": "vector[6]"},
+    reads={"theta": "vector[robot.joints]"},
     writes={"T_0E": "pose"},
-    params=("urdf",),
+    params=("robot",),
     latex=r"{}^{0}_{E}T_c = \mathcal{K}(\Theta_p)",
 )
-def forward_kinematics(theta: np.ndarray, urdf: str | None = None) -> dict[str, pin.SE3]:
+def forward_kinematics(theta: np.ndarray, robot: Mapping[str, Any]) -> dict[str, pin.SE3]:
     """Gripper pose in frame 0 from joint positions (forward kinematics)."""
-    return {"T_0E": arm_model(urdf).fk(theta)}
+    return {"T_0E": arm_model(robot).fk(theta)}
 
 
 @transition_block(
-    reads={"theta_p": "vector[6]", "m": "vector[6]"},
-    writes={"theta_s": "vector[6]"},
-    params=("gear_ratios", "max_lag_rad"),
+    reads={"theta_p": "vector[robot.joints]", "m": "vector[robot.joints]"},
+    writes={"theta_s": "vector[robot.joints]"},
+    params=("robot", "max_lag_rad"),
     latex=r"\Theta_s = G^{-1} m_c + \mathrm{clip}\left(\Theta_p - G^{-1} m_c,\ "
     r"\pm\Delta\Theta_{max}\right)",
 )
 def bounded_lag(
-    theta_p: np.ndarray, m: np.ndarray, gear_ratios: list[float], max_lag_rad: float = 0.15
+    theta_p: np.ndarray, m: np.ndarray, robot: Mapping[str, Any], max_lag_rad: float = 0.15
 ) -> dict[str, np.ndarray]:
     """Where the step's motion starts: the commanded joint positions Θ_p, but no farther than
     `max_lag_rad` from the measured ones (motor positions m_c over the gear ratios), joint by
@@ -67,15 +77,15 @@ def bounded_lag(
     wrist in 0.6 s on a dense belt — until the arm, freed, jumps to it. Bounding the lag
     bounds that.
     """
-    measured = np.asarray(m, dtype=float) / _gears(gear_ratios)
+    measured = np.asarray(m, dtype=float) / _gears(robot)
     lag = np.clip(np.asarray(theta_p, dtype=float) - measured, -max_lag_rad, max_lag_rad)
     return {"theta_s": measured + lag}
 
 
 @transition_block(
-    reads={"motion": "pose", "n_d": "int", "theta_p": "vector[6]"},
-    writes={"theta_d": "vector[6]"},
-    params=("iterations", "one_step_error", "damping", "urdf"),
+    reads={"motion": "pose", "n_d": "int", "theta_p": "vector[robot.joints]"},
+    writes={"theta_d": "vector[robot.joints]"},
+    params=("robot", "iterations", "one_step_error", "damping"),
     latex=r"\Theta_d = \mathcal{K}^{-1}\!\left(\mathcal{K}(\Theta_p)\,"
     r"\exp\!\left(\tfrac{1}{n_d}\log {}^{E}T_{d',c}\right);\ \Theta_p\right)",
 )
@@ -83,10 +93,10 @@ def inverse_kinematics_step(
     motion: pin.SE3,
     n_d: int,
     theta_p: np.ndarray,
+    robot: Mapping[str, Any],
     iterations: int = 2,
     one_step_error: float = 0.005,
     damping: float = 1e-9,
-    urdf: str | None = None,
 ) -> dict[str, np.ndarray]:
     """Joint positions for this step's share of the relative motion, warm-started from Θ_p.
 
@@ -96,7 +106,7 @@ def inverse_kinematics_step(
     """
     if _is_identity(motion):
         return {"theta_d": theta_p}  # no motion: nothing to solve (c1's Idle sends this)
-    arm = arm_model(urdf)
+    arm = arm_model(robot)
     share = pin.exp6(pin.log6(motion) * (1.0 / max(n_d, 1)))
     q, err, target = arm.ik_step(theta_p, None, damping, relative=share)
     for _ in range(iterations - 1):
@@ -107,26 +117,24 @@ def inverse_kinematics_step(
 
 
 @transition_block(
-    reads={"theta_d": "vector[6]", "theta_p": "vector[6]"},
-    writes={"m_dp": "vector[6]"},
-    params=("gear_ratios",),
+    reads={"theta_d": "vector[robot.joints]", "theta_p": "vector[robot.joints]"},
+    writes={"m_dp": "vector[robot.joints]"},
+    params=("robot",),
     latex=r"m_{d'} = G\,(\Theta_d - \Theta_p)",
 )
 def joints_to_motors(
-    theta_d: np.ndarray, theta_p: np.ndarray, gear_ratios: list[float]
+    theta_d: np.ndarray, theta_p: np.ndarray, robot: Mapping[str, Any]
 ) -> dict[str, np.ndarray]:
     """Joint change to motor shaft increments (joint angle × gear ratio)."""
-    return {"m_dp": (np.asarray(theta_d) - np.asarray(theta_p)) * _gears(gear_ratios)}
+    return {"m_dp": (np.asarray(theta_d) - np.asarray(theta_p)) * _gears(robot)}
 
 
 @transition_block(
-    reads={"m": "vector[6]"},
+    reads={"m": "vector[robot.joints]"},
     writes={"T_0E": "pose"},
-    params=("gear_ratios", "urdf"),
+    params=("robot",),
     latex=r"{}^{0}_{E}T_c = \mathcal{K}(G^{-1} m_c)",
 )
-def motors_to_pose(
-    m: np.ndarray, gear_ratios: list[float], urdf: str | None = None
-) -> dict[str, pin.SE3]:
+def motors_to_pose(m: np.ndarray, robot: Mapping[str, Any]) -> dict[str, pin.SE3]:
     """Gripper pose from motor positions: motor to joint conversion, then forward kinematics."""
-    return {"T_0E": arm_model(urdf).fk(np.asarray(m) / _gears(gear_ratios))}
+    return {"T_0E": arm_model(robot).fk(np.asarray(m) / _gears(robot))}

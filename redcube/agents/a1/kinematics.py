@@ -1,56 +1,102 @@
-"""The arm's kinematic model as the agent knows it (Pinocchio), shared by the effector blocks.
+"""The arm's kinematic model (Pinocchio): the one model of the arm, for the effector's blocks,
+for the plant's tests and for checking the cell's geometry.
 
-The model is read once per URDF from the arm's description file that ships with the package
-(the controller's copy of the real arm's datasheet) and reduced to the six arm joints, the
-fingers locked open. `ArmModel` is immutable in use; its `data` is scratch space reused
-between calls, which is safe because the interpreter is single-threaded.
+It is built from a robot description — the URDF, the arm's joints in motor order, the TCP
+frame — the one the spec's real effector declares in its parameters (`robot`, see
+docs/plant.md) and hands to the blocks; the model is reduced to the arm's joints, every
+other joint (the fingers) locked at its neutral value. `fk` gives the TCP in the arm's base
+frame, which is the agent's frame 0; `tcp` in the world, the base pose applied. `ArmModel`
+is immutable in use; its `data` is scratch space reused between calls, which is safe because
+the interpreter is single-threaded.
 """
 
 from __future__ import annotations
 
+import json
 import math
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import eigenpy
 import numpy as np
 import pinocchio as pin
 
-ARM_JOINTS = (
-    "shoulder_pan_joint",
-    "shoulder_lift_joint",
-    "elbow_joint",
-    "wrist_1_joint",
-    "wrist_2_joint",
-    "wrist_3_joint",
-)
-TCP = "tcp"
-
-
-def default_urdf() -> str:
-    return str(resources.files("redcube.plant").joinpath("assets/arm.urdf"))
+from redcube.plant.config import resolve_urdf
 
 
 class ArmModel:
     """Forward kinematics and one damped-least-squares step of inverse kinematics."""
 
-    def __init__(self, urdf: str) -> None:
+    def __init__(
+        self,
+        urdf: str,
+        joints: Sequence[str],
+        tcp: str,
+        base: pin.SE3 | None = None,
+        tcp_offset: pin.SE3 | None = None,
+    ) -> None:
         full = pin.buildModelFromUrdf(urdf)
-        lock = [full.getJointId(n) for n in full.names[1:] if n not in ARM_JOINTS]
+        missing = [n for n in joints if not full.existJointName(n)]
+        if missing:
+            raise ValueError(f"{urdf}: no joint {', '.join(missing)}")
+        lock = [full.getJointId(n) for n in full.names[1:] if n not in joints]
         self.model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
         names = list(self.model.names[1:])
-        if names != list(ARM_JOINTS):
-            raise ValueError(f"{urdf}: arm joints are {names}, expected {list(ARM_JOINTS)}")
+        if names != list(joints):
+            raise ValueError(f"{urdf}: arm joints are {names}, expected {list(joints)}")
+        if not self.model.existFrame(tcp):
+            raise ValueError(f"{urdf}: no frame {tcp!r}")
+        if tcp_offset is not None:  # the TCP fixed to a link, `tcp_offset` from it
+            link = self.model.frames[self.model.getFrameId(tcp)]
+            tcp = f"{tcp}+tcp_offset"
+            self.model.addFrame(
+                pin.Frame(
+                    tcp,
+                    link.parentJoint,
+                    self.model.getFrameId(link.name),
+                    link.placement * tcp_offset,
+                    pin.FrameType.OP_FRAME,
+                )
+            )
+        self.joints = tuple(joints)
+        self.nq = len(self.joints)
         self.data = self.model.createData()
-        self.tcp = self.model.getFrameId(TCP)
+        self.tcp_id = self.model.getFrameId(tcp)
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
+        self.base = pin.SE3.Identity() if base is None else base
+
+    @classmethod
+    def from_config(cls, config: Any = None, arm: str | None = None) -> ArmModel:
+        """The model of an arm of the cell (`redcube.plant.CellConfig`; the one named, default
+        the first), placed at its base pose."""
+        from redcube.plant.config import CellConfig
+
+        layout = (config or CellConfig()).arm_layout()
+        cfg = layout[arm if arm is not None else next(iter(layout))][0]
+        base = pin.SE3(cfg.base.rotation(), np.array(cfg.base.xyz))
+        offset = cfg.tcp_offset
+        tcp_offset = (
+            None if offset == type(offset)() else pin.SE3(offset.rotation(), np.array(offset.xyz))
+        )
+        return cls(cfg.urdf_path, cfg.joint_names, cfg.tcp_frame, base, tcp_offset)
+
+    def tcp(self, q: np.ndarray) -> pin.SE3:
+        """World pose of the TCP at joint positions q: the base pose times `fk`."""
+        return self.base * self.fk(np.asarray(q, dtype=float))
+
+    def tcp_jacobian(self, q: np.ndarray) -> np.ndarray:
+        """The TCP's 6 x nq Jacobian in the TCP's own frame."""
+        pin.computeJointJacobians(self.model, self.data, np.asarray(q, dtype=float))
+        pin.updateFramePlacements(self.model, self.data)
+        return pin.getFrameJacobian(self.model, self.data, self.tcp_id, pin.LOCAL)
 
     def fk(self, q: np.ndarray) -> pin.SE3:
         """Pose of the TCP in frame 0 at joint positions q."""
         pin.forwardKinematics(self.model, self.data, q)
-        return pin.SE3(pin.updateFramePlacement(self.model, self.data, self.tcp))
+        return pin.SE3(pin.updateFramePlacement(self.model, self.data, self.tcp_id))
 
     def ik_step(
         self, q: np.ndarray, target: pin.SE3 | None, damping: float, relative: pin.SE3 | None = None
@@ -65,8 +111,8 @@ class ArmModel:
         several times cheaper than numpy's for so small a system.
         """
         pin.computeJointJacobians(self.model, self.data, q)  # forward kinematics included
-        current = pin.updateFramePlacement(self.model, self.data, self.tcp)
-        J = pin.getFrameJacobian(self.model, self.data, self.tcp, pin.LOCAL)
+        current = pin.updateFramePlacement(self.model, self.data, self.tcp_id)
+        J = pin.getFrameJacobian(self.model, self.data, self.tcp_id, pin.LOCAL)
         if target is None:
             assert relative is not None
             target = current * relative
@@ -92,10 +138,20 @@ SINGULAR_W = 0.01
 SINGULAR_DAMPING = 1e-3
 
 
-@lru_cache(maxsize=4)
-def arm_model(urdf: str | None = None) -> ArmModel:
-    """The ArmModel of `urdf` (default: the packaged arm), built once."""
-    path = urdf or default_urdf()
-    if not Path(path).is_file():
-        raise FileNotFoundError(f"arm description not found: {path}")
-    return ArmModel(path)
+@lru_cache(maxsize=8)
+def _cached(urdf: str, joints: tuple[str, ...], tcp: str, offset: str) -> ArmModel:
+    if not Path(urdf).is_file():
+        raise FileNotFoundError(f"arm description not found: {urdf}")
+    from redcube.spec.types import pose_from_yaml
+
+    tcp_offset = None if offset == "null" else pose_from_yaml(json.loads(offset))
+    return ArmModel(urdf, joints, tcp, tcp_offset=tcp_offset)
+
+
+def arm_model(robot: Mapping[str, Any]) -> ArmModel:
+    """The ArmModel of a robot description (the real effector's `robot` parameter: `urdf`,
+    `joints`, `tcp` and `tcp_offset`, the TCP's pose in the frame `tcp` names, as a pose
+    is written in a spec), built once."""
+    offset = robot.get("tcp_offset")
+    key = "null" if offset is None else json.dumps(offset, sort_keys=True)
+    return _cached(resolve_urdf(robot["urdf"]), tuple(robot["joints"]), robot["tcp"], key)

@@ -47,7 +47,7 @@ devices:
         meaning: measured gripper opening
         extension: lets the agent tell a grasp that closed on nothing
     params:
-      gear_ratios: [100, 100, 100, 100, 100, 100]
+      robot: {gear_ratios: [100, 100, 100, 100, 100, 100]}
   R1:
     kind: real_receptor
     period_ms: 40
