@@ -146,11 +146,11 @@ def _bind(node: Node, scope: Scope, expect: ValueType | None) -> tuple[Node, Val
                 raise ExprError(
                     f"'{node.name}' is not a value of {expect}",
                     node.col,
-                    hint=Scope._close(node.name, list(expect.values))
+                    hint=did_you_mean(node.name, list(expect.values))
                     or f"its values: {', '.join(expect.values)}",
                 ) from None
             if exc.hint is None and node.field is None:
-                exc.hint = Scope._close(node.name, scope.names() + sorted(scope.enum_values()))
+                exc.hint = did_you_mean(node.name, scope.names() + sorted(scope.enum_values()))
             raise
         return Var(node.col, ref), ref.vtype
     if isinstance(node, New):
@@ -158,7 +158,7 @@ def _bind(node: Node, scope: Scope, expect: ValueType | None) -> tuple[Node, Val
             raise ExprError(
                 f"new() needs an input buffer; '{node.buffer}' is not one",
                 node.col,
-                hint=Scope._close(node.buffer, list(scope.inputs)),
+                hint=did_you_mean(node.buffer, list(scope.inputs)),
             )
         return node, BOOL
     if isinstance(node, Not):
