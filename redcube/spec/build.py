@@ -159,7 +159,7 @@ class Builder:
         for name, p in self.model.properties.items():
             kind = "never" if p.never is not None else "always"
             value = p.never if p.never is not None else p.always
-            text = ("true" if value else "false") if isinstance(value, bool) else str(value)
+            text = condition_text(value)
             where = self.doc.locate(("properties", name, kind))
             out.append(ir.PropertySpec(name, kind, text, p.meaning, where))
         return tuple(out)
@@ -806,6 +806,12 @@ def split_peer(agent: str, text: str) -> tuple[str | None, str, str | None]:
     return parts[0], parts[1], parts[2]
 
 
+def condition_text(value: str | bool | None) -> str:
+    """A condition as text: YAML reads `initial: true` as a boolean, the language writes it
+    `true`."""
+    return ("true" if value else "false") if isinstance(value, bool) else str(value)
+
+
 def _nonblank(text: str) -> int:
     return sum(1 for ch in text if not ch.isspace())
 
@@ -854,7 +860,7 @@ class BehaviourBuilder:
         )
 
     def condition(self, text: str | bool, path: P) -> Node | None:
-        source = ("true" if text else "false") if isinstance(text, bool) else text
+        source = condition_text(text)
         parsed = None
         try:
             parsed = parse_predicate(source)
@@ -884,15 +890,12 @@ class BehaviourBuilder:
         if initial is None or terminal_scope_ok is None or not self.ok:
             return None
 
-        def text(v: str | bool) -> str:
-            return ("true" if v else "false") if isinstance(v, bool) else v
-
         return ir.Behaviour(
             self.name,
             initial,
             terminal_scope_ok,
-            text(m.initial),
-            text(m.terminal),
+            condition_text(m.initial),
+            condition_text(m.terminal),
             tuple(transitions),
             m.meaning,
             m.extension,
@@ -936,11 +939,7 @@ class BehaviourBuilder:
         if len(resolved) < len(blocks) or assigns is None:
             self.ok = False
             return None
-        when_text = (
-            None
-            if tm.when is None
-            else (("true" if tm.when else "false") if isinstance(tm.when, bool) else tm.when)
-        )
+        when_text = None if tm.when is None else condition_text(tm.when)
         return ir.Transition(
             tm.target,
             tuple(resolved),

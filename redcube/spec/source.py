@@ -21,7 +21,8 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError, did_you_mean
+from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError
+from redcube.errors import did_you_mean as did_you_mean  # the spec modules' import of it
 
 MAX_FILE_BYTES = 2 * 1024 * 1024
 """Files larger than this are refused before parsing (a spec is a few hundred lines)."""
