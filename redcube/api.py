@@ -11,6 +11,12 @@ use.
     run = api.run(system, seed=3, duration_s=5.0)      # always ends with its report
     print(run.report["outcome"], run.report["plant"]["targets_binned"])
 
+    with api.start(system, seed=3) as live:             # a run made piece by piece
+        live.run_until(2.0)
+        snapshot = live.snapshot()                     # its whole state at 2 s
+        live.run_until(4.0)
+        live.restore(snapshot)                         # back at 2 s: it goes on as before
+
 Writing a plant or a block library: subclass `Plant` and declare its devices with
 `effector`, `receptor` and `channel`; decorate a block function with `transition_block`.
 """
@@ -20,7 +26,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from redcube.blocks import transition_block
-from redcube.errors import Diagnostic, Location, RedcubeError, RunError, SpecError
+from redcube.errors import Diagnostic, Location, RedcubeError, RunError, SnapshotError, SpecError
 from redcube.plants.base import (
     DeviceDecl,
     Plant,
@@ -31,8 +37,8 @@ from redcube.plants.base import (
     effector,
     receptor,
 )
-from redcube.runtime.engine import RunOutcome
-from redcube.runtime.session import RunOptions, RunResult, run_system
+from redcube.runtime.engine import RunOutcome, RunSnapshot
+from redcube.runtime.session import LiveRun, RunOptions, RunResult, run_system
 from redcube.spec.ir import System
 from redcube.spec.load import CheckResult, check_spec, load_spec
 
@@ -40,6 +46,7 @@ __all__ = [
     "CheckResult",
     "DeviceDecl",
     "Diagnostic",
+    "LiveRun",
     "Location",
     "Plant",
     "PlantRequest",
@@ -49,6 +56,8 @@ __all__ = [
     "RunOptions",
     "RunOutcome",
     "RunResult",
+    "RunSnapshot",
+    "SnapshotError",
     "SpecDevice",
     "SpecError",
     "System",
@@ -57,6 +66,7 @@ __all__ = [
     "load",
     "receptor",
     "run",
+    "start",
     "transition_block",
     "validate",
 ]
@@ -114,3 +124,30 @@ def run(
         video=path(video),
     )
     return run_system(system, options)
+
+
+def start(
+    system: System,
+    *,
+    seed: int | None = None,
+    scenario: str | Path | None = None,
+    trace: str | Path | None = None,
+    report: str | Path | None = None,
+) -> LiveRun:
+    """Start a run of a loaded `System` to make piece by piece: `run_until(t_s)` makes the
+    ticks before simulated time `t_s`, `snapshot()` takes the run's whole state (every
+    subsystem's memory, buffers, freshness, active behaviour and steps, the scheduler's
+    clock, the plant's world and its random generators), `restore(snapshot, trace=...)`
+    puts the run back there, and `close()` ends it and gives its `RunResult` (also on
+    leaving a `with` block).
+
+    Options are those of `run`, checked the same way (`SpecError` before anything runs).
+    A plant that cannot snapshot its world (`Plant.supports_snapshot` false, e.g. the
+    conveyor cell) makes `snapshot` raise `SnapshotError`; the run itself goes on.
+    """
+
+    def path(value: str | Path | None) -> Path | None:
+        return None if value is None else Path(value)
+
+    options = RunOptions(seed=seed, scenario=path(scenario), trace=path(trace), report=path(report))
+    return LiveRun(system, options)

@@ -123,6 +123,11 @@ class RunError(RedcubeError):
     """A run stopped because the spec's semantics were violated at run time."""
 
 
+class SnapshotError(RunError):
+    """A run's state cannot be snapshot or restored: its plant (or what watches it) does not
+    support it, or a snapshot is restored into a run of another system."""
+
+
 def did_you_mean(name: str, candidates: Iterable[str], prefix: str = "") -> str | None:
     """'did you mean …?' for the closest candidate (written after `prefix`), or None."""
     matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)

@@ -134,7 +134,7 @@ def replay(system: ir.System, path: Path, prop: Property) -> int | None:
             return commanded.get((ref.name, ref.field), default(d.vtype))
         if ref.kind == "active":
             active = interp.runners[ref.name].active
-            return active.name if active is not None else NONE
+            return active if active is not None else NONE
         if ref.kind == "steps":
             return interp.runners[ref.name].steps
         return interp.t_ms / 1000

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from redcube.errors import Diagnostic
+from redcube.errors import Diagnostic, SnapshotError
 from redcube.spec.types import ValueType
 
 if TYPE_CHECKING:
@@ -168,7 +168,8 @@ class Plant:
     - `supports_video`: the plant can write a video (`redcube run --video`);
     - `accepts_scenario`: the plant reads a scenario file;
     - `default_duration_s`: how long a run lasts when neither `--duration` nor the plant's
-      `duration_ms()` says.
+      `duration_ms()` says;
+    - `supports_snapshot`: the plant writes `snapshot` and `restore`.
     """
 
     devices: ClassVar[Mapping[str, DeviceDecl]] = {}
@@ -176,6 +177,7 @@ class Plant:
     supports_video: ClassVar[bool] = False
     accepts_scenario: ClassVar[bool] = False
     default_duration_s: ClassVar[float] = 10.0
+    supports_snapshot: ClassVar[bool] = False
 
     # -- declared before anything runs (validate calls these) ----------------------------
     @classmethod
@@ -233,6 +235,23 @@ class Plant:
     def progress_text(self) -> str:
         """A few words for the progress bar, e.g. 'red cubes binned 2/3'."""
         return ""
+
+    # -- snapshot and restore (optional) -------------------------------------------------
+    def snapshot(self) -> Any:
+        """The world's whole state now, between two ticks — bodies, clocks, what was
+        recorded, and the state of every random generator — as a value `restore` takes.
+        It must not change as the run goes on (copy what the world keeps changing).
+        Default: SnapshotError (the plant cannot snapshot its world)."""
+        raise SnapshotError(
+            f"plant {type(self).__name__} cannot snapshot its world (it has no snapshot())"
+        )
+
+    def restore(self, snapshot: Any) -> None:
+        """Put the world back in the state `snapshot()` gave; the same snapshot may be
+        restored several times, so leave it unchanged. Default: SnapshotError."""
+        raise SnapshotError(
+            f"plant {type(self).__name__} cannot restore a snapshot (it has no restore())"
+        )
 
     # -- watching a run (optional) ------------------------------------------------------
     def observe(self, view: RunView) -> None:

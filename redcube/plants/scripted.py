@@ -36,6 +36,7 @@ depend on the seed and the scenario only, never on when or how often a device is
 from __future__ import annotations
 
 import bisect
+import copy
 import json
 import math
 import re
@@ -47,7 +48,7 @@ from typing import Annotated, Any, Literal, Protocol
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from redcube.errors import LINE_BREAK, Diagnostic, Location, SpecError
+from redcube.errors import LINE_BREAK, Diagnostic, Location, SnapshotError, SpecError
 from redcube.plants.base import (
     REAL_EFFECTOR,
     DeviceDecl,
@@ -816,12 +817,24 @@ def _csv_value(vtype: ValueType, text: str) -> tuple[Any, str | None]:
 
 
 # -- the plant ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _ScriptedSnapshot:
+    """The scripted plant's state between two ticks: its clock, what it recorded, and each
+    random timeline's generator state and drawn values."""
+
+    now_ms: int
+    recorded: dict[str, dict[str, list[list[Any]]]]
+    commands: dict[str, int]
+    randoms: dict[tuple[str, str], tuple[dict[str, Any], list[Any], int]]
+
+
 class ScriptedPlant(Plant):
     """Receptor outputs from the scenario's timelines; effector commands recorded."""
 
     accepts_scenario = True
     supports_gui = False
     supports_video = False
+    supports_snapshot = True
 
     @classmethod
     def declare_devices(
@@ -926,6 +939,40 @@ class ScriptedPlant(Plant):
             },
             "commands": dict(self._commands),
         }
+
+    def snapshot(self) -> _ScriptedSnapshot:
+        """The clock, the recorded commands, and each random timeline's generator state
+        and drawn values (the other timelines are functions of the time alone)."""
+        return _ScriptedSnapshot(
+            now_ms=self.now_ms,
+            recorded=copy.deepcopy(self._recorded),
+            commands=dict(self._commands),
+            randoms={
+                (name, ch): (
+                    copy.deepcopy(t.rng.bit_generator.state),
+                    [copy_value(v) for v in t.chunk],
+                    t.chunk_index,
+                )
+                for name, chs in self._timelines.items()
+                for ch, t in chs.items()
+                if isinstance(t, Random)
+            },
+        )
+
+    def restore(self, snapshot: Any) -> None:
+        if not isinstance(snapshot, _ScriptedSnapshot):
+            raise SnapshotError(
+                f"the scripted plant cannot restore {type(snapshot).__name__}: not its snapshot"
+            )
+        self.now_ms = snapshot.now_ms
+        self._recorded = copy.deepcopy(snapshot.recorded)
+        self._commands = dict(snapshot.commands)
+        for (name, ch), (state, chunk, index) in snapshot.randoms.items():
+            timeline = self._timelines[name][ch]
+            assert isinstance(timeline, Random)
+            timeline.rng.bit_generator.state = copy.deepcopy(state)
+            timeline.chunk = [copy_value(v) for v in chunk]
+            timeline.chunk_index = index
 
     def progress_text(self) -> str:
         n = sum(self._commands.values())

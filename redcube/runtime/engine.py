@@ -9,14 +9,23 @@ from __future__ import annotations
 import time
 from array import array
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from redcube.errors import RunError
+from redcube.errors import RunError, SnapshotError
 from redcube.plants.base import Plant
-from redcube.runtime.compiled import StepResult, SubsystemRunner
+from redcube.runtime.compiled import (
+    RunStats,
+    StepResult,
+    SubsystemRunner,
+    SubsystemState,
+    commit,
+    compiled_system,
+    deliver,
+    step,
+)
 from redcube.runtime.faults import describe, internal_fault, plant_fault
 from redcube.runtime.observe import Observer, RunView
 from redcube.runtime.trace import TraceWriter
@@ -65,6 +74,23 @@ class StepTimes:
         }
 
 
+@dataclass(frozen=True, eq=False)
+class RunSnapshot:
+    """A run's whole state between two ticks (`Interpreter.snapshot`): the scheduler's
+    clock, every subsystem's state and statistics, the steps' times, the run's view and the
+    plant's own snapshot (its world and its generators). Restoring it makes the run go on
+    exactly as it went on from here; it can be restored any number of times."""
+
+    system: ir.System
+    tick: int
+    t_ms: int
+    states: Mapping[str, SubsystemState]
+    stats: Mapping[str, RunStats]
+    times: Mapping[str, array[int]]
+    view: Any
+    plant: Any = field(default=None)
+
+
 @dataclass
 class RunOutcome:
     reason: str  # "duration" | "finished" | "interrupted" | "error"
@@ -98,7 +124,10 @@ class Interpreter:
         # Subsystems are identified by key (`ir.Subsystem.key`: `AGENT.NAME` when the system
         # has several agents), and stepped, committed and traced in key order.
         subs = sorted(system.subsystems(), key=lambda s: s.key)
-        self.runners = {s.key: SubsystemRunner(s, check_contracts=check_contracts) for s in subs}
+        compiled = compiled_system(system, check_contracts=check_contracts)
+        self.runners = {s.key: SubsystemRunner(compiled[s.key]) for s in subs}
+        """Each subsystem's compiled form (shared by every run of the system), its state in
+        this run and this run's statistics, by key."""
         self.times = {s.key: StepTimes(s.period_ms, array("q")) for s in subs}
         self.every = {s.key: s.period_ms // self.base_ms for s in subs}
         self.routes = self._routes(subs)
@@ -113,8 +142,7 @@ class Interpreter:
         self.observers = tuple(observers)
         self.view = RunView(self.runners, self.base_ms)
         """What observers and the plant see of the run after each tick (runtime/observe.py)."""
-        for runner in self.runners.values():
-            runner.want_atoms = trace is not None
+        self._watching = False
 
     @staticmethod
     def _bound(system: ir.System, device: str) -> bool:
@@ -159,15 +187,16 @@ class Interpreter:
                 if values is not None:
                     sensed[device] = values
                     for sub, buf in readers:
-                        self.runners[sub].deliver(buf, values)
+                        deliver(self.runners[sub].state, buf, values)
         t = t_ms / 1000.0
         results: list[tuple[SubsystemRunner, StepResult, int]] = []
         clock = self.clock
+        want_atoms = self.trace is not None
         for name, runner in self.runners.items():
             if tick % self.every[name]:
                 continue
             start = clock()
-            result = runner.step(t)
+            result = step(runner.compiled, runner.state, t, want_atoms)
             elapsed = clock() - start
             self.times[name].ns.append(elapsed)
             results.append((runner, result, elapsed))
@@ -216,7 +245,8 @@ class Interpreter:
         self, results: list[tuple[SubsystemRunner, StepResult, int]]
     ) -> list[tuple[str, dict[str, Any]]]:
         for runner, result, _ in results:
-            runner.commit(result)
+            commit(runner.state, result)
+            runner.stats.count(result)
         commands = []
         for runner, result, _ in results:
             for buf, values in result.writes.items():
@@ -224,8 +254,62 @@ class Interpreter:
                 if peer_buf is None:
                     commands.append((peer, values))
                 else:
-                    self.runners[peer].deliver(peer_buf, values)
+                    deliver(self.runners[peer].state, peer_buf, values)
         return commands
+
+    # -- snapshot and restore ----------------------------------------------------------
+    def snapshot(self) -> RunSnapshot:
+        """The run's whole state now, between two ticks (see RunSnapshot). SnapshotError
+        when the plant cannot snapshot its world (`Plant.snapshot`) or observers (a video,
+        a Rerun recording) watch the run: what they wrote cannot be taken back."""
+        self._restorable("snapshot")
+        plant_state = None
+        if self.plant is not None:
+            try:
+                plant_state = self.plant.snapshot()
+            except SnapshotError:
+                raise
+            except Exception as exc:
+                raise plant_fault(self.plant, "taking a snapshot", self.t_ms, exc) from None
+        return RunSnapshot(
+            system=self.system,
+            tick=self.tick,
+            t_ms=self.t_ms,
+            states={k: r.state.copy() for k, r in self.runners.items()},
+            stats={k: r.stats.copy() for k, r in self.runners.items()},
+            times={k: array("q", t.ns) for k, t in self.times.items()},
+            view=self.view._snapshot(),
+            plant=plant_state,
+        )
+
+    def restore(self, snapshot: RunSnapshot) -> None:
+        """Put the run back in the state of `snapshot` (taken from a run of the same
+        system): from here it goes on exactly as it did from the snapshot. The trace is
+        not rewound: the caller writes the continuation where it wants (`self.trace`)."""
+        self._restorable("restore")
+        if snapshot.system is not self.system:
+            raise SnapshotError("the snapshot was taken from a run of another system")
+        if self.plant is not None:
+            try:
+                self.plant.restore(snapshot.plant)
+            except SnapshotError:
+                raise
+            except Exception as exc:
+                raise plant_fault(self.plant, "restoring a snapshot", snapshot.t_ms, exc) from None
+        for key, runner in self.runners.items():
+            runner.state = snapshot.states[key].copy()
+            runner.stats = snapshot.stats[key].copy()
+        for key, times in self.times.items():
+            times.ns = array("q", snapshot.times[key])
+        self.view._restore(snapshot.view)
+        self.tick = snapshot.tick
+
+    def _restorable(self, what: str) -> None:
+        if self.observers:
+            names = ", ".join(o.name for o in self.observers)
+            raise SnapshotError(
+                f"cannot {what} a run watched by {names}: what it wrote cannot be taken back"
+            )
 
     # -- a whole run -------------------------------------------------------------------
     def run(
@@ -247,7 +331,9 @@ class Interpreter:
         every = max(1, progress_every_ms // self.base_ms)
         outcome: RunOutcome
         try:
-            self._start_watching()
+            if not self._watching:
+                self._start_watching()
+                self._watching = True
             while True:
                 if end_tick is not None and self.tick >= end_tick:
                     outcome = RunOutcome("duration", self.t_ms)

@@ -76,6 +76,23 @@ class RunView:
         """What the device gave in the last tick (None: not sensed, or nothing new)."""
         return self._sensed.get(device)
 
+    def _snapshot(self) -> tuple[Any, ...]:
+        """The view's own state, for a snapshot of the run (values are never changed in
+        place, so the mappings are copied, not their values)."""
+        return (
+            self.t_ms,
+            dict(self._behaviour),
+            dict(self._stepped_at),
+            dict(self._written),
+            self._sensed,
+        )
+
+    def _restore(self, state: tuple[Any, ...]) -> None:
+        t_ms, behaviour, stepped_at, written, sensed = state
+        self.t_ms = t_ms
+        self._behaviour, self._stepped_at = dict(behaviour), dict(stepped_at)
+        self._written, self._sensed = dict(written), sensed
+
     def _after_tick(
         self, t_ms: int, results: Iterable[tuple[Any, Any, int]], sensed: Mapping[str, Any]
     ) -> None:

@@ -19,12 +19,12 @@ from pathlib import Path
 from typing import Any
 
 from redcube import __version__
-from redcube.errors import Diagnostic, Location, RunError, SpecError
+from redcube.errors import Diagnostic, Location, RunError, SnapshotError, SpecError
 from redcube.plants.base import Plant, PlantRequest, Problem, spec_devices
 from redcube.plants.checking import check_plant_use
-from redcube.runtime.engine import Interpreter, RunOutcome
+from redcube.runtime.engine import Interpreter, RunOutcome, RunSnapshot
 from redcube.runtime.faults import describe, internal_fault, plant_fault, source_file, user_line
-from redcube.runtime.observe import Observer
+from redcube.runtime.observe import Observer, RunView
 from redcube.runtime.trace import TraceWriter, trace_layout
 from redcube.runtime.values import to_json
 from redcube.spec import ir
@@ -168,13 +168,12 @@ def start_plant(cls: type[Plant], request: PlantRequest) -> Plant:
         ) from None
 
 
-def run_system(
-    system: ir.System,
-    options: RunOptions,
-    progress: Callable[[int, Interpreter], None] | None = None,
-) -> RunResult:
-    """Run a checked System; bad options are SpecError before anything runs, and from then
-    on the run always ends with its report (written to `options.report` when given)."""
+def _prepare(
+    system: ir.System, options: RunOptions
+) -> tuple[tuple[type[Plant], PlantRequest] | None, Any]:
+    """Every option checked before anything runs (SpecError when one cannot be honoured):
+    the plant class and its request (None without a plant), and the fields a Rerun
+    recording shows (None without one)."""
     for path, what in (
         (options.trace, "trace"),
         (options.report, "report"),
@@ -192,20 +191,116 @@ def run_system(
         from redcube.view.rerun_log import check_request
 
         recorded = check_request(system, options.rerun_fields)
-    seed = 0 if options.seed is None else options.seed
+    return started, recorded
+
+
+def run_system(
+    system: ir.System,
+    options: RunOptions,
+    progress: Callable[[int, Interpreter], None] | None = None,
+) -> RunResult:
+    """Run a checked System; bad options are SpecError before anything runs, and from then
+    on the run always ends with its report (written to `options.report` when given)."""
+    started, recorded = _prepare(system, options)
     run = _Run(system, options, recorded)
     try:
         run.go(started, progress)
     finally:
         run.close()
-    if run.plant is not None:
-        seed = run.plant_seed
-    report = rounded(
-        build_report(system, run.interp, run.outcome, run.wall_s, seed, run.plant_summary)
-    )
-    if options.report is not None:
-        options.report.write_text(json.dumps(json_safe(report), indent=2) + "\n", encoding="utf-8")
-    return RunResult(run.outcome, report)
+    return run.result()
+
+
+class LiveRun:
+    """A run made piece by piece from Python (`redcube.api.start`): run it to a time, take
+    a snapshot of its whole state, run on, restore the snapshot and run on again, and close
+    it for its report. Options are checked and the plant started as `run_system` does."""
+
+    def __init__(self, system: ir.System, options: RunOptions) -> None:
+        started, recorded = _prepare(system, options)
+        self._run = _Run(system, options, recorded)
+        self._result: RunResult | None = None
+        self._run.outcome = RunOutcome("duration", 0)
+        try:
+            self._run.start(started)
+        except BaseException:
+            self._run.close()
+            raise
+        interp = self._run.interp
+        assert interp is not None
+        self._interp: Interpreter = interp
+
+    @property
+    def t_s(self) -> float:
+        """The simulated time reached (the next tick's time), in seconds."""
+        return self._interp.t_ms / 1000.0
+
+    @property
+    def view(self) -> RunView:
+        """The run as it stands: each subsystem's behaviour, memory and last writes."""
+        return self._interp.view
+
+    @property
+    def outcome(self) -> RunOutcome:
+        """How the last `run_until` ended."""
+        return self._run.outcome
+
+    def run_until(self, t_s: float) -> RunOutcome:
+        """Make the ticks before simulated time `t_s`; the outcome is "duration" when the
+        run got there, else "finished", "error" or "interrupted", as `run` says. A run that
+        has stopped so goes no further until a snapshot is restored."""
+        self._open()
+        if self._run.outcome.reason != "duration":
+            return self._run.outcome
+        start = time.perf_counter()
+        try:
+            self._run.outcome = self._interp.run(int(round(t_s * 1000)), end_trace=False)
+        finally:
+            self._run.wall_s += time.perf_counter() - start
+        return self._run.outcome
+
+    def snapshot(self) -> RunSnapshot:
+        """The run's whole state now: every subsystem's memory, input buffers, freshness,
+        active behaviour and step count, the scheduler's clock, the statistics, and the
+        plant's world with its generators. SnapshotError when the plant cannot snapshot its
+        world (`Plant.supports_snapshot`)."""
+        self._open()
+        return self._interp.snapshot()
+
+    def restore(self, snapshot: RunSnapshot, *, trace: str | Path | None = None) -> None:
+        """Put the run back in the state of `snapshot`; it then goes on exactly as it went
+        on from there. A trace being written is ended (reason `restored`); the run goes on
+        into a new trace at `trace` (header included), or untraced."""
+        self._open()
+        ended_at = self._interp.t_ms
+        self._interp.restore(snapshot)
+        run = self._run
+        if run.trace is not None and not run.trace.ended:
+            run.trace.end(ended_at, "restored", f"restored to t = {snapshot.t_ms / 1000:.3f} s")
+        run.trace = None
+        if trace is not None:
+            path = Path(trace)
+            writable(path, "trace")
+            run.trace = TraceWriter(path, header=run._header())
+        self._interp.trace = run.trace
+        run.outcome = RunOutcome("duration", snapshot.t_ms)
+
+    def close(self) -> RunResult:
+        """End the run: the plant's summary, the trace's end, the report (written to the
+        `report` file when one was given). Closing again gives the same result."""
+        if self._result is None:
+            self._run.close()
+            self._result = self._run.result()
+        return self._result
+
+    def _open(self) -> None:
+        if self._result is not None:
+            raise RunError("the run is closed")
+
+    def __enter__(self) -> LiveRun:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 class _Run:
@@ -224,33 +319,52 @@ class _Run:
         self.plant_seed = 0 if options.seed is None else options.seed
         self.plant_summary: dict[str, Any] | None = None
 
+    def start(self, started: tuple[type[Plant], PlantRequest] | None) -> None:
+        """Start the plant, open the trace and the observers, make the interpreter."""
+        options, system = self.options, self.system
+        if started is not None:
+            self.plant = start_plant(*started)
+            self.plant_seed = _plant_seed(self.plant)
+        if options.trace is not None:
+            self.trace = TraceWriter(options.trace, header=self._header())
+        if options.rerun is not None:
+            from redcube.view.rerun_log import RerunRecorder
+
+            self.observers.append(
+                RerunRecorder(options.rerun, system, self.plant, self.recorded or ())
+            )
+        self.interp = Interpreter(
+            system,
+            plant=self.plant,
+            trace=self.trace,
+            check_contracts=options.check_contracts,
+            observers=self.observers,
+        )
+
+    def result(self) -> RunResult:
+        """The report (written to `options.report` when given), once the run is closed."""
+        seed = self.plant_seed if self.plant is not None else (self.options.seed or 0)
+        report = rounded(
+            build_report(
+                self.system, self.interp, self.outcome, self.wall_s, seed, self.plant_summary
+            )
+        )
+        if self.options.report is not None:
+            self.options.report.write_text(
+                json.dumps(json_safe(report), indent=2) + "\n", encoding="utf-8"
+            )
+        return RunResult(self.outcome, report)
+
     def go(
         self,
         started: tuple[type[Plant], PlantRequest] | None,
         progress: Callable[[int, Interpreter], None] | None,
     ) -> None:
-        options, system = self.options, self.system
         start = time.perf_counter()
         try:
-            if started is not None:
-                self.plant = start_plant(*started)
-                self.plant_seed = _plant_seed(self.plant)
-            if options.trace is not None:
-                self.trace = TraceWriter(options.trace, header=self._header())
-            if options.rerun is not None:
-                from redcube.view.rerun_log import RerunRecorder
-
-                self.observers.append(
-                    RerunRecorder(options.rerun, system, self.plant, self.recorded or ())
-                )
-            self.interp = Interpreter(
-                system,
-                plant=self.plant,
-                trace=self.trace,
-                check_contracts=options.check_contracts,
-                observers=self.observers,
-            )
+            self.start(started)
             interp = self.interp
+            assert interp is not None
             callback = (lambda t_ms: progress(t_ms, interp)) if progress is not None else None
             self.outcome = interp.run(self._duration_ms(), progress=callback, end_trace=False)
         except RunError as exc:
@@ -404,4 +518,4 @@ def build_report(
     return report
 
 
-__all__ = ["RunOptions", "RunResult", "run_system"]
+__all__ = ["LiveRun", "RunOptions", "RunResult", "SnapshotError", "run_system"]
