@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from redcube.errors import did_you_mean
-from redcube.expr.parse import And, Cmp, Const, ExprError, Name, New, Node, Not, Or, walk
+from redcube.expr.parse import And, Cmp, Const, ExprError, Name, New, Node, Not, Or, fold, walk
 from redcube.spec.types import ValueType, kind_of
 
 BUILTINS: dict[str, ValueType] = {
@@ -252,6 +252,10 @@ def getter(ref: Ref) -> Callable[[Any], Any]:
 
 def compile_predicate(node: Node) -> Callable[[Any], bool]:
     """Compile a bound predicate into a closure `ctx -> bool`."""
+    return fold(node, _compiled)
+
+
+def _compiled(node: Node, parts: list[Callable[[Any], Any]]) -> Callable[[Any], Any]:
     if isinstance(node, Lit):
         value = node.value
         return lambda ctx: value
@@ -261,20 +265,18 @@ def compile_predicate(node: Node) -> Callable[[Any], bool]:
         buf = node.buffer
         return lambda ctx: ctx.fresh[buf]
     if isinstance(node, Not):
-        inner = compile_predicate(node.operand)
+        inner = parts[0]
         return lambda ctx: not inner(ctx)
     if isinstance(node, And):
-        parts = [compile_predicate(p) for p in node.operands]
         if len(parts) == 2:
             a, b = parts
             return lambda ctx: bool(a(ctx)) and bool(b(ctx))
         return lambda ctx: all(p(ctx) for p in parts)
     if isinstance(node, Or):
-        parts = [compile_predicate(p) for p in node.operands]
         return lambda ctx: any(p(ctx) for p in parts)
     if isinstance(node, Cmp):
         op = _OPS[node.op]
-        left, right = compile_predicate(node.left), compile_predicate(node.right)
+        left, right = parts
         return lambda ctx: bool(op(left(ctx), right(ctx)))
     raise TypeError(f"not a bound predicate node: {node!r}")
 

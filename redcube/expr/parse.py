@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import ast
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from typing import TypeVar
 
 MAX_LENGTH = 2000
 
@@ -31,6 +32,12 @@ class ExprError(Exception):
 @dataclass(frozen=True)
 class Node:
     col: int
+
+    @property
+    def parts(self) -> tuple[Node, ...]:
+        """The nodes this one is made of, left to right (none for a leaf): the one place
+        the tree's shape is known, so `walk` and `fold` serve every pass over it."""
+        return ()
 
 
 @dataclass(frozen=True)
@@ -59,15 +66,27 @@ class New(Node):
 class Not(Node):
     operand: Node
 
+    @property
+    def parts(self) -> tuple[Node, ...]:
+        return (self.operand,)
+
 
 @dataclass(frozen=True)
 class And(Node):
     operands: tuple[Node, ...]
 
+    @property
+    def parts(self) -> tuple[Node, ...]:
+        return self.operands
+
 
 @dataclass(frozen=True)
 class Or(Node):
     operands: tuple[Node, ...]
+
+    @property
+    def parts(self) -> tuple[Node, ...]:
+        return self.operands
 
 
 @dataclass(frozen=True)
@@ -76,18 +95,25 @@ class Cmp(Node):
     left: Node
     right: Node
 
+    @property
+    def parts(self) -> tuple[Node, ...]:
+        return (self.left, self.right)
+
 
 def walk(node: Node) -> Iterator[Node]:
     """Every node of a predicate tree, parents before children, left to right."""
     yield node
-    if isinstance(node, Not):
-        yield from walk(node.operand)
-    elif isinstance(node, (And, Or)):
-        for part in node.operands:
-            yield from walk(part)
-    elif isinstance(node, Cmp):
-        yield from walk(node.left)
-        yield from walk(node.right)
+    for part in node.parts:
+        yield from walk(part)
+
+
+T = TypeVar("T")
+
+
+def fold(node: Node, visit: Callable[[Node, list[T]], T]) -> T:
+    """The tree's value bottom-up: `visit(n, values)` gets each node with the values of its
+    parts (compiling, rendering and translating to the solver are folds)."""
+    return visit(node, [fold(part, visit) for part in node.parts])
 
 
 _CMP = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">="}

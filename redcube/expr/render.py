@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 
 from redcube.expr.bound import Lit, Var
-from redcube.expr.parse import And, Cmp, Const, Name, New, Node, Not, Or
+from redcube.expr.parse import And, Cmp, Const, Name, New, Node, Not, Or, fold
 
 _UNI_OPS = {"==": "=", "!=": "≠", "<": "<", "<=": "≤", ">": ">", ">=": "≥"}
 _TEX_OPS = {"==": "=", "!=": "\\neq", "<": "<", "<=": "\\leq", ">": ">", ">=": "\\geq"}
@@ -43,23 +43,25 @@ def _render(
     ops: Mapping[str, str],
     parens: tuple[str, str],
 ) -> str:
-    def go(n: Node, parent: int) -> str:
-        if isinstance(n, Not):
-            text = neg + go(n.operand, 5 if isinstance(n.operand, Cmp) else _PREC[Not])
-            prec = _PREC[Not]
-        elif isinstance(n, (And, Or)):
+    def inside(part: tuple[str, int], need: int) -> str:
+        text, prec = part
+        return f"{parens[0]}{text}{parens[1]}" if prec < need else text
+
+    def visit(n: Node, parts: list[tuple[str, int]]) -> tuple[str, int]:
+        """The node's text and how tightly it binds (a leaf binds tightest)."""
+        if isinstance(n, Not):  # ¬ binds tighter than ∧ and ∨, and a comparison is bracketed
+            need = 5 if isinstance(n.operand, Cmp) else _PREC[Not]
+            return neg + inside(parts[0], need), _PREC[Not]
+        if isinstance(n, (And, Or)):
             prec = _PREC[type(n)]
             sep = conj if isinstance(n, And) else disj
-            text = sep.join(go(p, prec) for p in n.operands)
-        elif isinstance(n, Cmp):
+            return sep.join(inside(p, prec) for p in parts), prec
+        if isinstance(n, Cmp):
             # An operand may itself be a condition, as in `(a and b) == c`.
-            text = f"{go(n.left, 5)} {ops[n.op]} {go(n.right, 5)}"
-            prec = 4
-        else:
-            return leaf(n)
-        return f"{parens[0]}{text}{parens[1]}" if prec < parent else text
+            return f"{inside(parts[0], 5)} {ops[n.op]} {inside(parts[1], 5)}", 4
+        return leaf(n), 6
 
-    return go(node, 0)
+    return fold(node, visit)[0]
 
 
 def _value_text(value: object) -> str:

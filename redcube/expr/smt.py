@@ -22,7 +22,7 @@ from typing import Any
 import z3
 
 from redcube.expr.bound import Lit, Var
-from redcube.expr.parse import And, Cmp, New, Node, Not, Or
+from redcube.expr.parse import And, Cmp, New, Node, Not, Or, fold
 from redcube.spec.types import REGISTRY, ValueType, kind_of
 
 
@@ -33,6 +33,10 @@ class Arith(Node):
     op: str
     left: Node
     right: Node
+
+    @property
+    def parts(self) -> tuple[Node, ...]:
+        return (self.left, self.right)
 
 
 Key = tuple[str, str]  # ("new", buffer) | ("var", dotted name)
@@ -144,7 +148,7 @@ def encode(
     """The z3 formula of a bound predicate. `resolve` may give any name its own term
     (return None for the name's own constant); `resolve_new` likewise for new(buffer)."""
 
-    def go(n: Node) -> z3.ExprRef:
+    def visit(n: Node, parts: list[z3.ExprRef]) -> z3.ExprRef:
         if isinstance(n, Lit):
             return vocab.value(n.vtype, n.value)
         if isinstance(n, Var):
@@ -156,19 +160,20 @@ def encode(
             term = resolve_new(n.buffer) if resolve_new is not None else None
             return term if term is not None else vocab.term(("new", n.buffer), BOOL)
         if isinstance(n, Not):
-            return z3.Not(go(n.operand))
+            return z3.Not(parts[0])
         if isinstance(n, And):
-            return z3.And(*[go(p) for p in n.operands])
+            return z3.And(*parts)
         if isinstance(n, Or):
-            return z3.Or(*[go(p) for p in n.operands])
+            return z3.Or(*parts)
         if isinstance(n, Cmp):
-            return _compare(n.op, go(n.left), go(n.right))
+            return _compare(n.op, *parts)
         if isinstance(n, Arith):
-            a, b = _numbers(go(n.left), go(n.right))
+            a, b = _numbers(*parts)
             return a + b if n.op == "+" else a - b
         raise TypeError(f"not a bound predicate node: {n!r}")
 
-    return go(node)
+    result: z3.BoolRef = fold(node, visit)
+    return result
 
 
 def _numbers(a: z3.ExprRef, b: z3.ExprRef) -> tuple[z3.ExprRef, z3.ExprRef]:

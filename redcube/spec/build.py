@@ -16,7 +16,7 @@ from typing import Any, Literal
 from redcube.blocks import size_from_params
 from redcube.errors import LINE_BREAK, Diagnostic, Location
 from redcube.expr.bound import Ref, Scope, bind
-from redcube.expr.parse import And, Cmp, ExprError, Name, New, Node, Not, Or, parse_predicate
+from redcube.expr.parse import ExprError, Name, New, Node, parse_predicate, walk
 from redcube.spec import ir
 from redcube.spec.bindings import BindingError, resolve_binding
 from redcube.spec.model import (
@@ -818,17 +818,13 @@ def _nonblank(text: str) -> int:
 
 def buffers_named(node: Node) -> list[str]:
     """Names used as buffers in an unbound predicate: `x` in new(x) and in x.field."""
-    if isinstance(node, New):
-        return [node.buffer]
-    if isinstance(node, Name):
-        return [node.name] if node.field else []
-    if isinstance(node, Not):
-        return buffers_named(node.operand)
-    if isinstance(node, (And, Or)):
-        return [b for p in node.operands for b in buffers_named(p)]
-    if isinstance(node, Cmp):
-        return buffers_named(node.left) + buffers_named(node.right)
-    return []
+    out = []
+    for n in walk(node):
+        if isinstance(n, New):
+            out.append(n.buffer)
+        elif isinstance(n, Name) and n.field:
+            out.append(n.name)
+    return out
 
 
 def default_value(vtype: ValueType) -> Any:
