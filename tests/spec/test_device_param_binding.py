@@ -52,9 +52,7 @@ def test_the_reference_reads_its_arm_from_the_effector() -> None:
 
 
 def test_a_longer_arm_is_refused_at_its_description(tmp_path: Path) -> None:
-    text = A1.replace(
-        "wrist_2_joint, wrist_3_joint]", "wrist_2_joint, wrist_3_joint, extra_joint]"
-    )
+    text = A1.replace("wrist_2_joint, wrist_3_joint]", "wrist_2_joint, wrist_3_joint, extra_joint]")
     assert text != A1
     errors = _errors(_write(tmp_path, text))
     # the URDF has no such joint, and gear ratios and home have six numbers: reported at the
@@ -63,9 +61,10 @@ def test_a_longer_arm_is_refused_at_its_description(tmp_path: Path) -> None:
 
 
 def test_a_memory_vector_of_the_wrong_size_meets_a_sized_port(tmp_path: Path) -> None:
+    theta_p = "            unit: rad\n            symbol: \\Theta_p"
     text = A1.replace(
-        "            size: {device_param: robot.joints}\n            unit: rad\n            symbol: \\Theta_p",
-        "            size: 7\n            unit: rad\n            symbol: \\Theta_p",
+        "            size: {device_param: robot.joints}\n" + theta_p,
+        "            size: 7\n" + theta_p,
     ).replace("init: {device_param: robot.home}", "init: [0, 0, 0, 0, 0, 0, 0]")
     assert text.count("size: 7") == 1
     errors = _errors(_write(tmp_path, text))

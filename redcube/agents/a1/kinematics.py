@@ -153,5 +153,15 @@ def arm_model(robot: Mapping[str, Any]) -> ArmModel:
     `joints`, `tcp` and `tcp_offset`, the TCP's pose in the frame `tcp` names, as a pose
     is written in a spec), built once."""
     offset = robot.get("tcp_offset")
-    key = "null" if offset is None else json.dumps(offset, sort_keys=True)
+    key = "null" if offset is None else json.dumps(_plain(offset), sort_keys=True)
     return _cached(resolve_urdf(robot["urdf"]), tuple(robot["joints"]), robot["tcp"], key)
+
+
+def _plain(value: Any) -> Any:
+    """A block parameter as plain data (the interpreter hands blocks read-only mappings and
+    tuples)."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value
