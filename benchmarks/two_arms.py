@@ -4,7 +4,7 @@
 One run of this script, in rounds, each round running in turn:
 - one arm: `redcube run specs/agent_a1.yaml --scenario specs/scenarios/dense.yaml`;
 - two arms: `redcube run specs/two_arms.yaml` (the same scenario: two arms, two cameras, a
-  belt 2.05 m long instead of 1.10 m).
+  belt 2.35 m long instead of 1.10 m).
 Both for the same simulated time (`--seconds`, default 30). The contenders alternate, so
 drift in the machine's speed hits both; each figure is the median (min–max) over the
 rounds: real-time factor in CPU time of the process (which other programs do not inflate)

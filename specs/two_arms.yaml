@@ -2,26 +2,30 @@
 #
 # Agents a1 (upstream) and a2 (downstream) are each an instance of the template `picker` of
 # agent_a1.yaml — the reference agent itself, not a copy — bound to its own arm and camera.
-# The plant places the second arm, its container and its camera 0.9 m down a belt 2.05 m
-# long (it starts where the one-arm cell's does), so that each arm stands to its part of
-# the belt as the one-arm cell's arm does to the whole: each agent works in its own frame
-# 0, its arm's base frame, and its memory and parameters (camera pose, container pose, the
-# region it picks in) are those of agent_a1.yaml. The world frame W is the plant's, a1's
-# frame 0; a2's frame 0 is W moved 0.9 m along the belt (+x).
+# The plant places the second arm, its container and its camera 1.2 m down a belt 2.35 m
+# long (it starts where the one-arm cell's does and ends 0.50 m past E2; that one ends
+# 0.45 m past its arm), so that each arm stands to its part of the belt as the one-arm
+# cell's arm does to the whole: each agent works in its own frame 0, its arm's base frame,
+# and its memory and parameters (camera pose, container pose, the region it picks in) are
+# those of agent_a1.yaml. The world frame W is the plant's, a1's frame 0; a2's frame 0 is W
+# moved 1.2 m along the belt (+x). a2's part of the belt (from its camera's view, 0.76 m in
+# W, on) lies 0.36 m past the farthest a1 follows a cube (0.40 m) and past a1's container,
+# so the arms cannot meet and a2 has the whole of its camera's view (with E2 at 0.9 m, a2
+# had to leave the belt upstream of 0.70 m to a1 and could start on a cube only while it
+# crossed 0.70-0.87 m; docs/reference-agent.md, "Two arms, one belt").
 #
 # Coordination (an extension of the design, marked below), through one inter-agent buffer:
 # in every step of its Pick, a1's c1 claims the cube it goes for, sending a2's c1 its track
 # of it in W (position, time, the belt's velocity) and the time it sent it. a2's c1 yields
 # a cube — gives up its Pick, and makes no move for it — that lies within 0.40 m along the
 # belt of a1's claimed cube (carried forward at the belt's speed until the claim was sent,
-# then left where a1 grasped or left it) while a1's last claim is at most 2 s old, or that
-# is still upstream of 0.70 m along the belt in W (a1 works, and swings to its container,
-# upstream of there), unless a2's fingers are already closing: so a2 never goes for the
-# cube a1 goes for, keeps its arm clear of a1's, and takes every cube a1 lets pass. The
-# patches only add to agent_a1.yaml's Pick, item by item: a1's gets the claim as a third
-# transition; a2's motion transition gets the yielding block and its `when`, its memory
-# transition the give-up block (tests/e2e/test_two_arms.py checks that the rest is the
-# reference's).
+# then left where a1 grasped or left it) while a1's last claim is at most 2 s old, unless
+# a2's fingers are already closing: so a2 never goes for the cube a1 goes for, and takes
+# every cube a1 lets pass. The patches only add to agent_a1.yaml's Pick, item by item: a1's
+# gets the claim as a third transition; a2's motion transition gets the yielding block and
+# its `when`, its memory transition the give-up block (tests/e2e/test_two_arms.py checks
+# that the rest is the reference's, and that the layout keeps each arm's camera and
+# container where the reference's are).
 redcube: 1
 name: two_arms
 description: >
@@ -48,10 +52,10 @@ plant:
   model: conveyor_cell
   scenario: scenarios/dense.yaml
   params:
-    belt: {pose: {xyz: [0.375, 0.40, 0.10]}, length: 2.05}
+    belt: {pose: {xyz: [0.525, 0.40, 0.10]}, length: 2.35}
     arms:
       E1: {}
-      E2: {base: {xyz: [0.9, 0.0, 0.0]}, container: {pose: {xyz: [1.25, -0.15, 0.0]}}}
+      E2: {base: {xyz: [1.2, 0.0, 0.0]}, container: {pose: {xyz: [1.55, -0.15, 0.0]}}}
     cameras: {R1: {}, R2: {}}
 
 devices:
@@ -80,7 +84,7 @@ devices:
   E2:
     kind: real_effector
     period_ms: 1
-    meaning: the downstream arm with its gripper; its base 0.9 m down the belt
+    meaning: the downstream arm with its gripper; its base 1.2 m down the belt
     inputs: *arm_inputs
     outputs: *arm_outputs
     params: {robot: *robot}
@@ -96,7 +100,7 @@ devices:
     period_ms: 40
     meaning: the camera above the downstream arm's part of the belt (its pose in W)
     outputs: *image
-    params: {width: 640, height: 480, fov_deg: 45, pose: {xyz: [0.65, 0.40, 0.55], rpy_deg: [180, 0, 90]}}
+    params: {width: 640, height: 480, fov_deg: 45, pose: {xyz: [0.95, 0.40, 0.55], rpy_deg: [180, 0, 90]}}
 
 agents:
   a1:
@@ -157,11 +161,11 @@ agents:
                   blocks:
                     append:
                       - call: redcube.agents.a1.coordination:yield_to_claim
-                        label: leave a1's cube and part of the belt
+                        label: leave a1's cube alone
                         extension: *why
                         in: {closing: closing_next, p_k: x_k.p, v_k: x_k.v, t_k: x_k.t_p, t_sent: x_k.t_sent}
-                        params: {T_W_0: {xyz: [0.9, 0.0, 0.0], rpy: [0, 0, 0]}, belt_direction: [1, 0, 0],
-                                 clearance_m: 0.40, hold_s: 2.0, region_start_m: 0.70}
+                        params: {T_W_0: {xyz: [1.2, 0.0, 0.0], rpy: [0, 0, 0]}, belt_direction: [1, 0, 0],
+                                 clearance_m: 0.40, hold_s: 2.0}
                 1:
                   blocks:
                     append:

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import json
 
-import yaml
+import numpy as np
+import pytest
 from typer.testing import CliRunner
 
 from redcube.cli.main import app
+from redcube.plant.config import CellConfig
 from redcube.spec.load import load_spec
 from tests.conftest import SPECS
 
@@ -111,3 +113,46 @@ def test_the_diagram_and_the_description_show_both_agents_and_their_link(tmp_pat
     assert "`a2`: an instance of the agent template `picker`" in text
     assert "`subsystems.c1.behaviours.Pick.transitions.2` (added)" in text
     assert "`subsystems.c1.behaviours.Pick.transitions.0.blocks.8` (added)" in text
+
+
+def _params(agent, behaviour: str, call: str) -> dict:
+    c1 = agent.subsystems["c1"]
+    return next(
+        dict(b.params)
+        for tr in c1.behaviours[behaviour].transitions
+        for b in tr.blocks
+        if b.call.endswith(call)
+    )
+
+
+def test_each_arm_stands_to_its_part_of_the_belt_as_the_one_arm_cell_s_and_they_are_apart() -> None:
+    """The layout: each arm's camera and container where agent_a1.yaml's are from its base,
+    the belt from where the one-arm cell's starts to at least as far past E2 as that one's
+    ends past its arm, and a2's part of the belt (from its camera's view on) past a1's
+    container and at least 0.30 m past the farthest a1 follows a cube, so the arms cannot
+    meet (with E2 at 0.9 m and a2 taking cubes from 0.60 m, 0.20 m past it, they met 13
+    times in five runs of dense.yaml)."""
+    system = load_spec(TWO)
+    cfg = CellConfig.model_validate(system.plant.params)
+    one = CellConfig()
+    layout = cfg.arm_layout()
+    a1_box = layout["E1"][1]
+    base = {name: np.asarray(arm.base.xyz) for name, (arm, _) in layout.items()}
+    reference = load_spec(SPECS / "agent_a1.yaml").agents["a1"]
+    camera_0 = reference.subsystems["c1"].memory["T_0_C"].init.translation
+    for arm, camera in (("E1", "R1"), ("E2", "R2")):
+        pose = np.asarray(system.devices[camera].params["pose"]["xyz"], dtype=float)
+        assert pose - base[arm] == pytest.approx(camera_0)
+        box = np.asarray(layout[arm][1].pose.xyz)
+        assert box - base[arm] == pytest.approx(np.asarray(one.container.pose.xyz))
+    a2 = system.agents["a2"]
+    assert _params(a2, "Pick", "yield_to_claim")["T_W_0"]["xyz"] == pytest.approx(base["E2"])
+    start = lambda belt: belt.pose.xyz[0] - belt.length / 2  # noqa: E731
+    end = lambda belt: belt.pose.xyz[0] + belt.length / 2  # noqa: E731
+    assert start(cfg.belt) == pytest.approx(start(one.belt))
+    assert end(cfg.belt) - base["E2"][0] >= end(one.belt)
+    x_max = _params(system.agents["a1"], "Pick", "pick_status")["x_max"]
+    view_start = _params(a2, "Idle", "clear_the_view")["view_min"][0]
+    a2_part = base["E2"][0] + view_start
+    a1_box_wall = a1_box.pose.xyz[0] + a1_box.inner_size[0] / 2 + a1_box.wall_thickness
+    assert a2_part - x_max >= 0.30 and a2_part > a1_box_wall
