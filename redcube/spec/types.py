@@ -12,7 +12,7 @@ to `REGISTRY`.
 
 Run-time representations: float → float, int → int, bool → bool, enum → str (one of the
 declared values), pose → pinocchio.SE3, vector → numpy float array of the declared size,
-image → numpy uint8 array (H, W, 3).
+image → numpy uint8 array (H, W, 3), twist → pinocchio.Motion (linear m/s, angular rad/s).
 """
 
 from __future__ import annotations
@@ -240,7 +240,7 @@ def _traced_floats(data: Any, n: int) -> np.ndarray:
 
 _F64 = np.dtype(np.float64)
 _U8 = np.dtype(np.uint8)
-_ndarray, _SE3, _isfinite = np.ndarray, pin.SE3, math.isfinite
+_ndarray, _SE3, _Motion, _isfinite = np.ndarray, pin.SE3, pin.Motion, math.isfinite
 
 
 class FloatKind(Kind):
@@ -706,6 +706,107 @@ class ImageKind(Kind):
         return value.copy()
 
 
+TWIST_PARTS = ("vx", "vy", "vz", "wx", "wy", "wz")
+"""A twist's components: linear velocity (m/s), then angular velocity (rad/s)."""
+
+
+def twist_from_yaml(data: Any) -> pin.Motion:
+    """A twist written as {v: [x, y, z], w: [x, y, z]} (m/s, rad/s; a part left out is zero)."""
+    if not isinstance(data, dict):
+        raise ValueError("a twist is a mapping {v: [x, y, z], w: [x, y, z]} (m/s, rad/s)")
+    extra = set(data) - {"v", "w"}
+    if extra:
+        raise ValueError(f"unknown twist key '{sorted(extra)[0]}'; allowed: v (m/s), w (rad/s)")
+    return pin.Motion(_floats(data.get("v", [0.0, 0.0, 0.0]), 3, "v"),
+                      _floats(data.get("w", [0.0, 0.0, 0.0]), 3, "w"))
+
+
+class TwistKind(Kind):
+    """A spatial velocity: linear velocity v in m/s and angular velocity w in rad/s, both in
+    the same frame (Pinocchio's `Motion`). Its units are the type's, not the field's."""
+
+    exact_types = (pin.Motion,)
+    name = "twist"
+    representation = "pinocchio.Motion (finite): linear v in m/s, angular w in rad/s"
+    fixed_unit = "m/s, rad/s"
+    plottable = True
+
+    def details_problem(self, vtype: ValueType) -> str | None:
+        if vtype.unit is not None:
+            return "a twist's units are fixed (v in m/s, w in rad/s): give it no 'unit'"
+        return None
+
+    def literal(self, vtype: ValueType, data: Any) -> Any:
+        return twist_from_yaml(data)
+
+    def default(self, vtype: ValueType) -> Any:
+        return pin.Motion.Zero()
+
+    def conforms(self, vtype: ValueType, value: Any) -> str | None:
+        if not isinstance(value, pin.Motion):
+            return f"expected pinocchio.Motion, got {type(value).__name__}"
+        for part in ("linear", "angular"):
+            if not np.all(np.isfinite(getattr(value, part))):
+                return f"expected a finite twist, its {part} part has " + _first_bad(
+                    getattr(value, part)
+                )
+        return None
+
+    def write_check(self, vtype: ValueType, refuse: Checker) -> Checker | None:
+        def check(v: Any) -> Any:
+            if type(v) is _Motion and _isfinite(sum(v.vector.tolist())):
+                return v
+            return refuse(v)
+
+        return check
+
+    def owns(self, value: Any) -> bool:
+        return isinstance(value, pin.Motion)
+
+    def to_json(self, value: Any) -> Any:
+        return {"v": [_number_json(float(x)) for x in value.linear],
+                "w": [_number_json(float(x)) for x in value.angular]}
+
+    def from_json(self, vtype: ValueType, data: Any) -> Any:
+        if not isinstance(data, dict) or set(data) != {"v", "w"}:
+            raise ValueError("a traced twist is {v, w}")
+        return pin.Motion(_traced_floats(data["v"], 3), _traced_floats(data["w"], 3))
+
+    def json_owns(self, data: Any) -> bool:
+        return isinstance(data, dict) and set(data) == {"v", "w"}
+
+    def copy(self, value: Any) -> Any:
+        return pin.Motion(value)
+
+    def text(self, value: Any) -> str:
+        v = ", ".join(_number_text(float(x)) for x in value.linear)
+        w = ", ".join(_number_text(float(x)) for x in value.angular)
+        return f"v [{v}] m/s, w [{w}] rad/s"
+
+    def latex(self, value: Any, written: str) -> str:
+        v = ", ".join(_number_text(float(x)) for x in value.linear)
+        w = ", ".join(_number_text(float(x)) for x in value.angular)
+        return f"(v = ({v})\\,\\mathrm{{m/s}},\\ \\omega = ({w})\\,\\mathrm{{rad/s}})"
+
+    def components(self, size: int | None) -> tuple[str, ...]:
+        return TWIST_PARTS
+
+    def columns(self, data: list[Any]) -> tuple[str, ...]:
+        return TWIST_PARTS
+
+    def numbers(self, data: Any, width: int) -> list[float]:
+        row: list[float] = []
+        for part in ("v", "w"):
+            given = data.get(part) if isinstance(data, dict) else None
+            numbers = [to_number(x) for x in given] if isinstance(given, list) else []
+            row += (numbers + [math.nan] * 3)[:3]
+        return row
+
+    def plot_groups(self, columns: tuple[str, ...]) -> tuple[PlotGroup, ...]:
+        return (PlotGroup(TWIST_PARTS[:3], "m/s", "linear", entity="linear"),
+                PlotGroup(TWIST_PARTS[3:], "rad/s", "angular", entity="angular"))
+
+
 class AnyKind(Kind):
     """What a block port may leave open: any value, passed as it is."""
 
@@ -737,6 +838,7 @@ REGISTRY: Mapping[str, Kind] = MappingProxyType({
         PoseKind(),
         VectorKind(),
         ImageKind(),
+        TwistKind(),
         AnyKind(),
     )
 })

@@ -48,6 +48,7 @@ TYPES: dict[str, ValueType] = {
     "pose": ValueType("pose"),
     "vector": ValueType("vector", unit="rad", size=3),
     "image": ValueType("image", shape=(4, 6, 3)),
+    "twist": ValueType("twist"),
 }
 """A declared type of every field kind."""
 
@@ -59,6 +60,7 @@ EXAMPLES: dict[str, list[Any]] = {
     "pose": ["identity", {"xyz": [0.5, -0.1, 0.75], "rpy_deg": [180, 0, -90]},
              {"xyz": [0, 0, 1], "quat": [0, 0, 0.7071068, 0.7071068]}],
     "vector": [[0.0, -1.5708, 1.5708], [1, 2, 3]],
+    "twist": [{"v": [0.1, 0.0, 0.0], "w": [0.0, 0.0, 0.5]}, {"w": [0, 0, -1]}, {}],
 }
 """YAML literals of every type that has them."""
 
@@ -71,6 +73,8 @@ NON_FINITE: dict[str, list[Any]] = {
              pin.SE3(np.full((3, 3), math.inf), np.zeros(3))],
     "vector": [np.array([0.0, math.inf, 0.0])],
     "image": [],
+    "twist": [pin.Motion(np.array([math.nan, 0.0, 0.0]), np.zeros(3)),
+              pin.Motion(np.zeros(3), np.array([0.0, 0.0, -math.inf]))],
 }
 """Run-time values of the right representation that are not finite: refused by `conforms`."""
 
@@ -82,6 +86,8 @@ BAD_LITERALS: dict[str, list[Any]] = {
     "pose": [[0, 0, 0], {"xyz": [0, 0]}, {"xyz": [0, 0, math.inf]}, {"pos": [0, 0, 0]}],
     "vector": [[0, 0], [0, "a", 0], [0, math.nan, 0], 3.0],
     "image": [[[0, 0, 0]]],
+    "twist": [[0, 0, 0, 0, 0, 0], "zero", {"v": [0, 0]}, {"v": [0, 0, math.nan]},
+              {"linear": [0, 0, 0]}, {"v": [0, True, 0]}],
 }
 
 
@@ -217,3 +223,146 @@ def test_the_spec_reference_documents_every_field_type() -> None:
     init_rows = re.findall(r"^\| `([a-z_]+)` \|", reference, flags=re.MULTILINE)
     for kind in FIELD_KINDS:
         assert kind in init_rows, f"the initial values table has no row for {kind}"
+
+
+# -- twist: linear and angular velocity ---------------------------------------------------
+
+
+def test_a_twist_reads_its_parts_in_their_units_and_writes_them_back() -> None:
+    xi = literal(TYPES["twist"], {"v": [0.1, 0, 0], "w": [0, 0, 0.5]})
+    assert isinstance(xi, pin.Motion)
+    assert xi.linear.tolist() == [0.1, 0.0, 0.0] and xi.angular.tolist() == [0.0, 0.0, 0.5]
+    assert literal(TYPES["twist"], {}).vector.tolist() == [0.0] * 6  # a part left out is zero
+    assert to_json(xi) == {"v": [0.1, 0.0, 0.0], "w": [0.0, 0.0, 0.5]}
+    assert text(TYPES["twist"], xi) == "v [0.1, 0, 0] m/s, w [0, 0, 0.5] rad/s"
+    assert kind_of("twist").latex(xi, "") == (
+        "(v = (0.1, 0, 0)\\,\\mathrm{m/s},\\ \\omega = (0, 0, 0.5)\\,\\mathrm{rad/s})"
+    )
+    assert str(TYPES["twist"]) == "twist"
+    assert kind_of("twist").unit_text(TYPES["twist"]) == "m/s, rad/s"
+    problem = conforms(TYPES["twist"], pin.Motion(np.zeros(3), np.array([0, math.nan, 0])))
+    assert problem == "expected a finite twist, its angular part has nan at [1]"
+    assert conforms(TYPES["twist"], np.zeros(6)) == "expected pinocchio.Motion, got ndarray"
+
+
+def test_a_twist_is_compared_by_no_operator_and_fixes_its_units() -> None:
+    scope = Scope(memory={"a": TYPES["twist"], "b": TYPES["twist"]}, inputs={})
+    with pytest.raises(ExprError, match="cannot compare twist with twist"):
+        bind(parse_predicate("a == b"), scope)
+    assert kind_of("twist").comparisons == kind_of("pose").comparisons == ()
+    assert field_details_problem("twist", None, None, None, True, "m/s") == (
+        "a twist's units are fixed (v in m/s, w in rad/s): give it no 'unit'"
+    )
+    assert field_details_problem("twist", 6, None, None, False, None) == (
+        "'size' is for vector fields only"
+    )
+
+
+TWIST_SPEC = """\
+redcube: 1
+name: twist_relay
+description: A controller sends a twist to a virtual effector, which halves and keeps it.
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 20
+        memory:
+          xi_d:
+            type: twist
+            symbol: '\\xi_d'
+            meaning: the commanded twist of the end effector
+            init: {v: [0.1, 0.0, 0.0], w: [0.0, 0.0, 0.5]}
+        outputs:
+          y_e:
+            to: e.x_c
+            fields:
+              xi: {type: twist, meaning: commanded twist}
+        behaviours:
+          Send:
+            initial: true
+            terminal: false
+            transitions:
+              - target: y_e
+                set: {xi: xi_d}
+      e:
+        kind: virtual_effector
+        period_ms: 10
+        memory:
+          xi: {type: twist, meaning: half the last commanded twist}
+        inputs:
+          x_c: {from: c.y_e}
+        behaviours:
+          Wait:
+            initial: not new(x_c)
+            terminal: true
+          Take:
+            initial: new(x_c)
+            terminal: true
+            transitions:
+              - target: memory
+                blocks:
+                  - call: twist_blocks:halve
+                    in: {xi: x_c.xi}
+                set: {xi: half}
+"""
+
+TWIST_BLOCKS = """\
+import pinocchio as pin
+
+from redcube.blocks import transition_block
+
+
+@transition_block(reads={"xi": "twist"}, writes={"half": "twist"}, latex=r"\\xi / 2")
+def halve(xi):
+    \"\"\"Half a twist, both parts.\"\"\"
+    return {"half": pin.Motion(xi.linear * 0.5, xi.angular * 0.5)}
+"""
+
+
+def test_a_spec_with_a_twist_in_a_buffer_validates_documents_draws_and_runs(
+    tmp_path: Path,
+) -> None:
+    from typer.testing import CliRunner
+
+    from redcube.cli.main import app
+
+    spec = tmp_path / "twist_relay.yaml"
+    spec.write_text(TWIST_SPEC, encoding="utf-8")
+    (tmp_path / "twist_blocks.py").write_text(TWIST_BLOCKS, encoding="utf-8")
+    cli = CliRunner()
+
+    checked = cli.invoke(app, ["validate", str(spec)])
+    assert checked.exit_code == 0, checked.output
+
+    docs = tmp_path / "twist_relay.md"
+    written = cli.invoke(app, ["docs", str(spec), "--output", str(docs)])
+    assert written.exit_code == 0, written.output
+    description = docs.read_text(encoding="utf-8")
+    assert "| twist | m/s, rad/s | v \\[0.1, 0, 0\\] m/s, w \\[0, 0, 0.5\\] rad/s |" in description
+    assert "| `xi` | `xi` | commanded twist | twist | m/s, rad/s |" in description
+    latex = tmp_path / "twist_relay.tex"
+    written = cli.invoke(app, ["docs", str(spec), "--format", "latex", "--output", str(latex)])
+    assert written.exit_code == 0, written.output
+    assert "m/s, rad/s" in latex.read_text(encoding="utf-8")
+
+    drawn = cli.invoke(app, ["diagram", str(spec), "--format", "dot", "--out", str(tmp_path)])
+    assert drawn.exit_code == 0, drawn.output
+    assert any("xi" in f.read_text() for f in tmp_path.glob("*.dot"))
+
+    trace, report = tmp_path / "run.jsonl", tmp_path / "run.json"
+    ran = cli.invoke(app, ["run", str(spec), "--duration", "0.1", "--trace", str(trace),
+                           "--report", str(report)])
+    assert ran.exit_code == 0, ran.output
+    assert json.loads(report.read_text())["outcome"] == "duration"
+    steps = [json.loads(line) for line in trace.read_text().splitlines()]
+    kept = [r["memory"]["xi"] for r in steps if r.get("type") == "step" and r.get("sub") == "e"
+            and "xi" in (r.get("memory") or {})]
+    assert {"v": [0.05, 0.0, 0.0], "w": [0.0, 0.0, 0.25]} in kept
+
+    plot = tmp_path / "xi.png"
+    plotted = cli.invoke(app, ["trace", "plot", str(trace), "--field", "e.memory.xi",
+                               "--field", "e.memory.xi.wz", "--out", str(plot)])
+    assert plotted.exit_code == 0, plotted.output
+    assert plot.stat().st_size > 0
