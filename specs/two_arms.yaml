@@ -8,8 +8,8 @@
 # cell's arm does to the whole: each agent works in its own frame 0, its arm's base frame,
 # and its memory and parameters (camera pose, container pose, the region it picks in) are
 # those of agent_a1.yaml. The world frame W is the plant's, a1's frame 0; a2's frame 0 is W
-# moved 1.2 m along the belt (+x). a2's part of the belt (from its camera's view, 0.76 m in
-# W, on) lies 0.36 m past the farthest a1 follows a cube (0.40 m) and past a1's container,
+# moved 1.2 m along the belt (+x). a2's part of the belt (from its camera's view, 0.75 m in
+# W, on) lies 0.35 m past the farthest a1 follows a cube (0.40 m) and past a1's container,
 # so the arms cannot meet and a2 has the whole of its camera's view (with E2 at 0.9 m, a2
 # had to leave the belt upstream of 0.70 m to a1 and could start on a cube only while it
 # crossed 0.70-0.87 m; docs/reference-agent.md, "Two arms, one belt").
