@@ -18,7 +18,6 @@ An input buffer never written holds the `Unwritten` marker: reading a field of i
 
 from __future__ import annotations
 
-import math
 import weakref
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -26,7 +25,6 @@ from types import MappingProxyType
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
 from redcube.errors import RunError
 from redcube.expr.bound import buffers_tested, compile_predicate, getter, refs_of
@@ -34,7 +32,7 @@ from redcube.expr.render import to_unicode
 from redcube.runtime.faults import describe, shorten, source_file, user_line, values_text
 from redcube.runtime.values import copy_value
 from redcube.spec import ir
-from redcube.spec.types import ValueType, conforms
+from redcube.spec.types import ValueType, conforms, write_check
 
 Getter = Callable[[Any], Any]
 
@@ -147,75 +145,17 @@ class WriteRefused(Exception):
 Checker = Callable[[Any], Any]
 """A field's write check: returns the value when it fits the field, else raises WriteRefused."""
 
-_F64 = np.dtype(np.float64)
-_U8 = np.dtype(np.uint8)
-_ndarray, _SE3, _isfinite = np.ndarray, pin.SE3, math.isfinite
-
-
 def write_checker(vtype: ValueType, refuse: Checker) -> Checker:
     """The check of every value written to a field of type `vtype`, made once per field.
 
     A fast path accepts, in a few hundred nanoseconds at most, the common representation
     of each kind (a finite Python float, a float64 array of the declared size whose sum is
-    finite, a pinocchio.SE3 equal to itself, which NaN and infinity never are); anything
-    else goes to `refuse`, which decides with `conforms` (so the fast path need only be
-    sound, never complete) and raises when the value does not fit.
+    finite, a pinocchio.SE3 equal to itself, which NaN and infinity never are: the type's
+    `Kind.write_check` in the registry); anything else goes to `refuse`, which decides with
+    `conforms` (so the fast path need only be sound, never complete) and raises when the
+    value does not fit.
     """
-    kind = vtype.kind
-    if kind == "float":
-
-        def check(v: Any) -> Any:
-            if (type(v) is float and v - v == 0.0) or type(v) is int:
-                return v
-            return refuse(v)
-
-    elif kind == "int":
-
-        def check(v: Any) -> Any:
-            return v if type(v) is int else refuse(v)
-
-    elif kind == "bool":
-
-        def check(v: Any) -> Any:
-            return v if type(v) is bool else refuse(v)
-
-    elif kind == "enum":
-        values = frozenset(vtype.values)
-
-        def check(v: Any) -> Any:
-            return v if type(v) is str and v in values else refuse(v)
-
-    elif kind == "vector" and vtype.size:
-        shape = (vtype.size,)
-
-        def check(v: Any) -> Any:
-            if (
-                type(v) is _ndarray
-                and v.shape == shape
-                and v.dtype is _F64
-                and _isfinite(sum(v.tolist()))
-            ):
-                return v
-            return refuse(v)
-
-    elif kind == "pose":
-
-        def check(v: Any) -> Any:
-            return v if type(v) is _SE3 and v.isApprox(v) else refuse(v)
-
-    elif kind == "image" and vtype.shape:
-        image_shape = tuple(vtype.shape)
-
-        def check(v: Any) -> Any:
-            if type(v) is _ndarray and v.dtype is _U8 and v.shape == image_shape:
-                return v
-            return refuse(v)
-
-    elif kind == "any":
-        return _same
-    else:
-        return refuse
-    return check
+    return write_check(vtype, refuse)
 
 
 def field_checker(vtype: ValueType, target: str, name: str, origin: str = "") -> Checker:
