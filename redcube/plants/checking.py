@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from redcube.errors import Diagnostic
 from redcube.plants.base import REAL_EFFECTOR, DeviceDecl, Plant, PlantRequest, Problem
 from redcube.spec.source import did_you_mean
-from redcube.spec.types import ValueType
+from redcube.spec.types import REGISTRY, ValueType
 
 
 def check_plant_use(
@@ -163,11 +163,14 @@ def _type_problem(spec: ValueType, plant: ValueType) -> tuple[str, str] | None:
         return "type", f"type {spec.kind} is not {plant.kind}"
     if (spec.unit or None) != (plant.unit or None):
         return "unit", f"unit {spec.unit or 'none'} is not {plant.unit or 'none'}"
-    if plant.kind == "vector" and plant.size is not None and spec.size != plant.size:
+    kind = REGISTRY.get(plant.kind)  # which details the type declares
+    if kind is None:
+        return None
+    if kind.sized and plant.size is not None and spec.size != plant.size:
         return "size", f"size {spec.size} is not {plant.size}"
-    if plant.kind == "enum" and plant.values and tuple(spec.values) != tuple(plant.values):
+    if kind.has_values and plant.values and tuple(spec.values) != tuple(plant.values):
         return "values", f"values {list(spec.values)} are not {list(plant.values)}"
-    if plant.kind == "image" and plant.shape is not None and spec.shape != plant.shape:
+    if kind.has_shape and plant.shape is not None and spec.shape != plant.shape:
         shown = list(spec.shape) if spec.shape else "undeclared"
         return "shape", f"shape {shown} is not {list(plant.shape)}"
     return None
