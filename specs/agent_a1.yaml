@@ -312,7 +312,7 @@ agents:
                          t_p: track_t, w_f: track_w, yaw_f: track_yaw, n: track_n}
                     params: {belt_direction: [1, 0, 0], gain_v: 0.3, gate_m: 0.03, outlier_m: 0.0025,
                              outlier_w_m: 0.002, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2,
-                             restart_speed: 0.15}
+                             restart_speed: 0.15, restart_w_m: 0.002}
                   - call: redcube.agents.a1.control:object_in_gripper
                     label: object in the gripper frame
                     in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}
@@ -330,10 +330,19 @@ agents:
                     extension: long moves go round the base, away from the singular axis
                     in: {X_0E: X_0E_hat, direct: aligned}
                     params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
+                  - call: redcube.agents.a1.tracking:settle_first
+                    label: a settled track first
+                    extension: >-
+                      a cube that slipped out of the gripper is seen while it falls back onto
+                      the belt; a gripper sent back for it then struck it off the belt, or hid
+                      it and closed where it was not
+                    in: {target: routed, aligned: direct_next, v: v_next, n: n_next, X_0E: X_0E_hat,
+                         X_0W: T_0_W}
+                    params: {settle_n: 4, view_min: [-0.45, 0.15], view_max: [-0.03, 0.65]}
                   - call: redcube.agents.a1.tracking:tracking_regulator
                     label: regulator R
                     extension: R for a moving target; 'arrived' stands for the seed's zero motion
-                    in: {error: routed, v: v_next, X_0E: X_0E_hat, aligned: direct_next}
+                    in: {error: settled, v: settled_v, X_0E: X_0E_hat, aligned: settled_aligned}
                     params: {period_s: 0.01, max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002,
                              tolerance_rad: 0.035, gain: 0.6}
                   - call: redcube.agents.a1.grasp:grip

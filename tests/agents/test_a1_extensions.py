@@ -293,3 +293,42 @@ def test_a_grasp_stalled_on_something_wider_than_the_cube_is_given_up_in_time():
     assert stuck["give_up"] and not stuck["closing_after"] and stuck["n_after"] == 0
     held = grasp.pick_status(True, 0.0541, 0.0541, t=12.1, **common)  # a grasp still holds
     assert held["STATUS"] == "BUSY" and not held["give_up"]
+
+
+def test_a_young_track_whose_cube_shrinks_starts_again():
+    """A cube falling back onto the belt looks bigger the higher it is: a young track whose
+    next measurement is more than restart_w_m narrower starts again from it."""
+    first = track(w=0.070, restart_w_m=0.002)
+    falling = dict(
+        X_CG=cube_in_camera(-0.298, 0.4),  # 2 mm in 40 ms: a speed the belt may have
+        t_img=1.04,
+        t=1.05,
+        w=0.064,
+        p=first["p_next"],
+        v=first["v_next"],
+        t_p=first["t_p_next"],
+        w_f=first["w_next"],
+        yaw_f=first["yaw_next"],
+        n=first["n_next"],
+    )
+    again = track(restart_w_m=0.002, **falling)
+    assert again["n_next"] == 1 and again["t_p_next"] == 1.04 and again["w_next"] == 0.064
+    riding = track(restart_w_m=0.002, **{**falling, "w": 0.0695})  # within the limit: kept
+    assert riding["n_next"] == 2
+    assert track(**falling)["n_next"] == 2  # without the limit the width is averaged in
+
+
+def test_settle_first_holds_pick_back_until_the_track_has_enough_measurements():
+    wait = pin.SE3(DOWN, np.array([-0.05, 0.40, 0.30]))
+    over_belt = pin.SE3(DOWN, np.array([-0.26, 0.41, 0.25]))
+    to_cube = pin.SE3(np.eye(3), np.array([0.0, 0.01, 0.12]))
+    v = np.array([0.08, 0.0, 0.0])
+    common = dict(target=to_cube, aligned=True, v=v, X_0W=wait, settle_n=4)
+    young = tracking.settle_first(n=3, X_0E=over_belt, **common)
+    assert np.allclose((over_belt * young["settled"]).translation, wait.translation)
+    assert not young["settled_aligned"] and np.allclose(young["settled_v"], 0.0)
+    over_bin = pin.SE3(DOWN, np.array([0.35, -0.15, 0.25]))  # outside the view: hold still
+    assert tracking.settle_first(n=1, X_0E=over_bin, **common)["settled"].isIdentity()
+    settled = tracking.settle_first(n=4, X_0E=over_belt, **common)
+    assert settled["settled"] == to_cube and settled["settled_aligned"]
+    np.testing.assert_allclose(settled["settled_v"], v)

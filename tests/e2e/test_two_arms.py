@@ -112,7 +112,7 @@ def test_the_diagram_and_the_description_show_both_agents_and_their_link(tmp_pat
     assert "1 inter-agent buffer" in text
     assert "`a2`: an instance of the agent template `picker`" in text
     assert "`subsystems.c1.behaviours.Pick.transitions.2` (added)" in text
-    assert "`subsystems.c1.behaviours.Pick.transitions.0.blocks.8` (added)" in text
+    assert "`subsystems.c1.behaviours.Pick.transitions.0.blocks.9` (added)" in text
 
 
 def _params(agent, behaviour: str, call: str) -> dict:

@@ -59,6 +59,7 @@ def _yaw(rotation: np.ndarray) -> float:
         "lead_s",
         "max_speed",
         "restart_speed",
+        "restart_w_m",
     ),
     latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
 )
@@ -84,6 +85,7 @@ def track_cube(
     lead_s: float = 0.01,
     max_speed: float = 0.2,
     restart_speed: float = math.inf,
+    restart_w_m: float = math.inf,
 ) -> dict[str, object]:
     """Fold a new camera measurement into the cube's track and predict its pose now + lead.
 
@@ -95,9 +97,10 @@ def track_cube(
     cube (ignored unless the track has had nothing for `stale_s`); once the track has three
     measurements, one off by more than `outlier_m` in position or `outlier_w_m` in width is
     a cube partly hidden by the arriving gripper, and ignored; before that, one that would
-    give a speed over `restart_speed` starts the track again (the first was not of a cube
-    riding the belt: a cube falling back onto it looks bigger and farther from the camera's
-    axis the higher it is, and seems to rush along as it falls); the rest correct position,
+    give a speed over `restart_speed`, or whose width differs from the track's by more than
+    `restart_w_m`, starts the track again (the first was not of a cube riding the belt: a
+    cube falling back onto it looks bigger and farther from the camera's axis the higher it
+    is, so it seems to rush along and to shrink as it falls); the rest correct position,
     width, yaw and — along the belt's known direction, filtered by `gain_v` — the speed,
     limited to `max_speed`.
     Once the gripper closes the track is coasted.
@@ -120,6 +123,7 @@ def track_cube(
             stale_s,
             max_speed,
             restart_speed,
+            restart_w_m,
         )
     p_next, v_next, t_next, w_next, yaw_next, n_next = state
     position = p_next + v_next * (t + lead_s - t_next)
@@ -149,6 +153,7 @@ def _fold(
     stale_s: float,
     max_speed: float,
     restart_speed: float = math.inf,
+    restart_w_m: float = math.inf,
 ) -> tuple:
     p, v, t_p, w_f, yaw_f, n = state
     measured = X_0G_meas.translation.copy()
@@ -161,7 +166,7 @@ def _fold(
         return state
     dt = t_img - t_p
     speed = float(along @ (measured - p)) / dt if dt > 0 else float(along @ v)
-    if n < 3 and abs(speed) > restart_speed:
+    if n < 3 and (abs(speed) > restart_speed or abs(w - w_f) > restart_w_m):
         return restart  # the first was not of a cube riding the belt
     speed = min(max(speed, -max_speed), max_speed)
     raw_v = speed * along
@@ -348,3 +353,44 @@ def clear_the_view(
     if view_min[0] <= x <= view_max[0] and view_min[1] <= y <= view_max[1]:
         return {"error": X_0E.actInv(X_0W)}
     return {"error": pin.SE3.Identity()}
+
+
+@transition_block(
+    reads={
+        "target": "pose",
+        "aligned": "bool",
+        "v": "vector[3]",
+        "n": "int",
+        "X_0E": "pose",
+        "X_0W": "pose",
+    },
+    writes={"settled": "pose", "settled_aligned": "bool", "settled_v": "vector[3]"},
+    params=("settle_n", "view_min", "view_max"),
+    latex=r"{}^{E}T_{s} = \begin{cases} {}^{E}T_{r} & \hat n \ge n_s \\ "
+    r"\mathrm{clear}\left({}^{0}_{E}T_c\right) & \text{otherwise}\end{cases}",
+)
+def settle_first(
+    target: pin.SE3,
+    aligned: bool,
+    v: np.ndarray,
+    n: int,
+    X_0E: pin.SE3,
+    X_0W: pin.SE3,
+    settle_n: int = 4,
+    view_min: tuple[float, float] = (-0.45, 0.15),
+    view_max: tuple[float, float] = (-0.03, 0.65),
+) -> dict[str, object]:
+    """Pick goes for the cube only once its track holds `settle_n` measurements; until then
+    it does what Idle does (`clear_the_view`: the waiting pose while over the camera's view,
+    else hold still), without the belt's feed-forward.
+
+    A cube that slipped out of the lifted gripper is seen again while it falls back past
+    the gripper, before it lies on the belt: a track begun then has a speed and a width the
+    cube never has on the belt, and a gripper sent back for it struck the falling cube (it
+    flew off the belt) or hid it from the camera and closed where it was not. Measurements
+    of a falling cube disagree with each other, so its track keeps starting again and does
+    not reach `settle_n` until the cube rides the belt."""
+    if n >= settle_n:
+        return {"settled": target, "settled_aligned": bool(aligned), "settled_v": np.asarray(v)}
+    clear = clear_the_view(X_0E=X_0E, X_0W=X_0W, view_min=view_min, view_max=view_max)
+    return {"settled": clear["error"], "settled_aligned": False, "settled_v": np.zeros(3)}
