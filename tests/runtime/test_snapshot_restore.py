@@ -186,3 +186,73 @@ def test_restore_at_any_step_gives_the_same_remaining_trace(tmp_path_factory, at
     folder = tmp_path_factory.mktemp("restore")
     system = api.load(NOISY)
     _check_restore(system, folder, at_ms / 1000.0, 1.5, seed=seed)
+
+
+FAILS_AT_FIVE = """
+redcube: 1
+name: fails_at_five
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 100
+        memory:
+          n: {type: int, init: 0}
+        behaviours:
+          Go:
+            initial: true
+            terminal: true
+            transitions:
+              - target: memory
+                blocks:
+                  - call: five_blocks:up_to_five
+                    in: {value: n}
+                set: {n: next}
+"""
+
+FIVE_BLOCKS = """
+from redcube.blocks import transition_block
+
+
+@transition_block(reads={"value": "int"}, writes={"next": "int"})
+def up_to_five(value):
+    if value >= 5:
+        raise ValueError("past five")
+    return {"next": value + 1}
+"""
+
+
+def test_a_stopped_run_goes_no_further_until_a_snapshot_is_restored(tmp_path):
+    (tmp_path / "spec.yaml").write_text(FAILS_AT_FIVE, encoding="utf-8")
+    (tmp_path / "five_blocks.py").write_text(FIVE_BLOCKS, encoding="utf-8")
+    system = api.load(tmp_path / "spec.yaml")
+    with api.start(system) as live:
+        live.run_until(0.3)
+        snapshot = live.snapshot()
+        stopped = live.run_until(2.0)
+        assert stopped.reason == "error" and "past five" in stopped.message
+        assert stopped.t_ms == 500
+        assert live.run_until(3.0) is stopped  # no further
+        assert live.view.memory("c")["n"] == 5
+        live.restore(snapshot)
+        assert live.view.memory("c")["n"] == 3
+        assert live.run_until(0.5).reason == "duration"
+        assert live.view.memory("c")["n"] == 5
+    result = live.close()
+    assert result.report["final_memory"]["c"] == {"n": 5}
+    with pytest.raises(api.RunError, match="closed"):
+        live.run_until(1.0)
+
+
+def test_runs_of_one_system_share_its_compiled_form(tmp_path):
+    """What a campaign's jobs of one variant do in one process: run the loaded system
+    again; each run compiles nothing anew."""
+    from redcube.runtime.compiled import compiled_system
+
+    system = api.load(EXAMPLES / "counter.yaml")
+    compiled = compiled_system(system)
+    first = api.run(system, duration_s=1.0)
+    with api.start(system) as live:
+        assert all(live._interp.runners[k].compiled is compiled[k] for k in compiled)
+    assert api.run(system, duration_s=1.0).report["final_memory"] == first.report["final_memory"]
