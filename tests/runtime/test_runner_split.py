@@ -31,7 +31,7 @@ def test_a_step_writes_no_state_and_the_commit_applies_it():
     system = load(COUNTER)
     interp = Interpreter(system)
     interp.run(1000)  # c has read counts, held, counted on: a state worth stepping
-    runner = interp.runners["a.c"] if "a.c" in interp.runners else interp.runners["c"]
+    runner = interp.runners["c"]
     compiled, state = runner.compiled, runner.state
     deliver(state, "x_t", {"count": 99})
     before = _snapshot_of(state)
@@ -77,8 +77,7 @@ def test_the_compiled_form_is_built_once_and_runs_of_it_do_not_interfere():
 
 def test_an_input_buffer_never_written_holds_the_unwritten_marker():
     system = load(COUNTER)
-    (key,) = [k for k in compiled_system(system) if k.endswith("c")]
-    state = compiled_system(system)[key].initial_state()
+    state = compiled_system(system)["c"].initial_state()
     marker = state.inputs["x_t"]
     assert isinstance(marker, Unwritten) and marker.buffer == "x_t"
     assert len(marker) == 0 and marker.get("count", 7) == 7
