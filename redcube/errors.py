@@ -120,7 +120,17 @@ class SpecError(RedcubeError):
 
 
 class RunError(RedcubeError):
-    """A run stopped because the spec's semantics were violated at run time."""
+    """A run stopped because the spec's semantics were violated at run time; `location` is
+    the place in the spec to blame (a block, a condition, a transition), when there is one,
+    and the message starts with it as `file:line:col: `."""
+
+    def __init__(self, message: str, location: Location | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.location = location if location is not None and location.line > 0 else None
+
+    def __str__(self) -> str:
+        return f"{self.location}: {self.message}" if self.location else self.message
 
 
 class SnapshotError(RunError):

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from redcube.errors import RunError
+from redcube.errors import Location, RunError
 from redcube.expr.bound import buffers_tested, compile_predicate, getter, refs_of
 from redcube.expr.render import to_unicode
 from redcube.runtime.faults import describe, shorten, source_file, user_line, values_text
@@ -126,10 +126,13 @@ class _BlockFailed(Exception):
     """A block's inputs read an unwritten buffer or an unproduced result (the block names
     the reader)."""
 
-    def __init__(self, cause: UnwrittenRead | UnproducedResult, where: str) -> None:
+    def __init__(
+        self, cause: UnwrittenRead | UnproducedResult, where: str, location: Location | None
+    ) -> None:
         super().__init__(where)
         self.cause = cause
         self.where = where
+        self.location = location
 
 
 class WriteRefused(Exception):
@@ -201,7 +204,7 @@ def frozen(value: Any) -> Any:
 
 
 class _Block:
-    __slots__ = ("use", "fn", "args", "outputs", "where", "params")
+    __slots__ = ("use", "fn", "args", "outputs", "where", "params", "location")
 
     def __init__(self, use: ir.BlockUse, behaviour: str, sub: str) -> None:
         if use.fn is None:  # a spec read without load_code names its blocks but holds none
@@ -212,6 +215,7 @@ class _Block:
         self.args = [(port, getter(ref), ref) for port, ref in use.inputs.items()]
         self.outputs = list(use.outputs.items())
         self.where = f"{sub}.{behaviour}: block '{use.id}' ({use.call})"
+        self.location = use.location
 
 
 class _Transition:
@@ -225,6 +229,7 @@ class _Transition:
     ) -> None:
         self.tr = tr
         self.target = tr.target
+        self.location = tr.location
         self.blocks = [_Block(b, behaviour, sub) for b in tr.blocks]
         own = {local for b in tr.blocks for local in b.outputs.values()}
         self.when = compile_predicate(tr.when) if tr.when is not None else None
@@ -444,7 +449,9 @@ def step(
     try:
         ended = bool(behaviour.terminal(ctx))
     except (UnwrittenRead, UnproducedResult) as exc:
-        raise _unread(exc, ctx, f"{behaviour.where}: its terminal condition") from None
+        raise _unread(
+            exc, ctx, f"{behaviour.where}: its terminal condition", behaviour.b.terminal_location
+        ) from None
     return StepResult(
         next_memory,
         writes,
@@ -484,7 +491,9 @@ def _select(
     try:
         values = {b.name: bool(b.initial(ctx)) for b in behaviours}
     except (UnwrittenRead, UnproducedResult) as exc:
-        raise _unread(exc, ctx, f"{compiled.where}: an initial condition") from None
+        raise _unread(
+            exc, ctx, f"{compiled.where}: an initial condition", compiled.sub.location
+        ) from None
     holding = [b for b in behaviours if values[b.name]]
     atoms = _atoms_text(compiled, ctx) if want_atoms or len(holding) != 1 else None
     if len(holding) != 1:
@@ -497,7 +506,10 @@ def _select(
             if not holding
             else ("several initial conditions hold (" + ", ".join(b.name for b in holding) + ")")
         )
-        raise RunError(f"t = {ctx.t:.3f} s: {compiled.where}: {what}: {conds}; atoms: {atoms}")
+        raise RunError(
+            f"t = {ctx.t:.3f} s: {compiled.where}: {what}: {conds}; atoms: {atoms}",
+            compiled.sub.location,
+        )
     return holding[0], values, atoms
 
 
@@ -529,22 +541,25 @@ def _transition(
             return {f: check(src(ctx)) for f, src, check in tr.assigns}
         return {f: src(ctx) for f, src, _ in tr.assigns}
     except WriteRefused as exc:
-        raise _bad_write(exc, ctx, behaviour) from None
+        raise _bad_write(exc, ctx, behaviour, tr.location) from None
     except _BlockFailed as exc:
-        raise _unread(exc.cause, ctx, exc.where) from None
+        raise _unread(exc.cause, ctx, exc.where, exc.location) from None
     except (UnwrittenRead, UnproducedResult) as exc:
         raise _unread(
-            exc, ctx, f"{behaviour.where}: the transition function to {tr.target}"
+            exc, ctx, f"{behaviour.where}: the transition function to {tr.target}", tr.location
         ) from None
 
 
-def _bad_write(exc: WriteRefused, ctx: Ctx, behaviour: _Behaviour) -> RunError:
+def _bad_write(
+    exc: WriteRefused, ctx: Ctx, behaviour: _Behaviour, location: Location | None
+) -> RunError:
     """The message of a refused write: when, where, what, which value, and from where."""
     return RunError(
         f"t = {ctx.t:.3f} s: {behaviour.where}: refused to write "
         f"{exc.target}.{exc.name} = {shorten(exc.value)}"
         + (f" ({exc.origin})" if exc.origin else "")
-        + f": {exc.problem}"
+        + f": {exc.problem}",
+        location,
     )
 
 
@@ -552,7 +567,7 @@ def _call(compiled: CompiledSubsystem, block: _Block, ctx: Ctx) -> None:
     try:
         kwargs = {port: get(ctx) for port, get, _ in block.args}
     except (UnwrittenRead, UnproducedResult) as exc:
-        raise _BlockFailed(exc, block.where) from None
+        raise _BlockFailed(exc, block.where, block.location) from None
     if block.params:
         kwargs.update(block.params)
     try:
@@ -577,7 +592,8 @@ def _raised(block: _Block, ctx: Ctx, kwargs: dict[str, Any], exc: BaseException)
     return RunError(
         f"t = {ctx.t:.3f} s: {block.where} raised {describe(exc)}"
         + (f"\n  given: {values_text(kwargs)}" if kwargs else "")
-        + (f"\n  at {line}" if line else "")
+        + (f"\n  at {line}" if line else ""),
+        block.location,
     )
 
 
@@ -589,7 +605,8 @@ def _check_result(block: _Block, result: Any, t: float) -> None:
     where = f"t = {t:.3f} s: {block.where}"
     if not isinstance(result, dict):
         raise RunError(
-            f"{where} returned {type(result).__name__}, not a dict of {', '.join(decl.writes)}"
+            f"{where} returned {type(result).__name__}, not a dict of {', '.join(decl.writes)}",
+            block.location,
         )
     if set(result) != set(decl.writes):
         missing = sorted(set(decl.writes) - set(result))
@@ -598,29 +615,38 @@ def _check_result(block: _Block, result: Any, t: float) -> None:
             f"{where} broke its contract: "
             + (f"missing {', '.join(missing)}" if missing else "")
             + ("; " if missing and extra else "")
-            + (f"undeclared {', '.join(extra)}" if extra else "")
+            + (f"undeclared {', '.join(extra)}" if extra else ""),
+            block.location,
         )
     for port, vtype in decl.writes.items():
         problem = conforms(vtype, result[port])
         if problem:
-            raise RunError(f"{where} broke its contract: result '{port}': {problem}")
+            raise RunError(
+                f"{where} broke its contract: result '{port}': {problem}", block.location
+            )
 
 
-def _unread(exc: UnwrittenRead | UnproducedResult, ctx: Ctx, where: str) -> RunError:
+def _unread(
+    exc: UnwrittenRead | UnproducedResult, ctx: Ctx, where: str, location: Location | None
+) -> RunError:
     if isinstance(exc, UnwrittenRead):
-        return _unwritten(exc, ctx, where)
+        return _unwritten(exc, ctx, where, location)
     return RunError(
         f"t = {ctx.t:.3f} s: {where} reads block result '{exc.name}', which no block "
-        "produced in this step (its transition function's condition was false)"
+        "produced in this step (its transition function's condition was false)",
+        location,
     )
 
 
-def _unwritten(exc: UnwrittenRead, ctx: Ctx, where: str) -> RunError:
+def _unwritten(
+    exc: UnwrittenRead, ctx: Ctx, where: str, location: Location | None
+) -> RunError:
     """The message of a read of a buffer never written; `where` names the reader."""
     empty = [b for b, v in ctx.inputs.items() if isinstance(v, Unwritten)]
     return RunError(
         f"t = {ctx.t:.3f} s: {where} reads '{exc.name}', which was never written"
-        + (f" (empty input buffers: {', '.join(empty)})" if empty else "")
+        + (f" (empty input buffers: {', '.join(empty)})" if empty else ""),
+        location,
     )
 
 

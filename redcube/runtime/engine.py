@@ -237,7 +237,8 @@ class Interpreter:
         if problem is not None:
             raise RunError(
                 f"t = {t_ms / 1000:.3f} s: plant '{type(self.plant).__name__}' gave device "
-                f"{device} {problem}"
+                f"{device} {problem}",
+                decl.location,  # the device as the spec declares its channels
             )
         return values if type(values) is dict else dict(values)
 

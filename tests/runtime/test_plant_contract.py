@@ -132,8 +132,10 @@ def test_a_reading_of_the_wrong_type_stops_the_run_naming_the_channel(system) ->
     outcome = Interpreter(system, plant=plant).run(100)
     assert outcome.reason == "error" and outcome.t_ms == 40
     assert outcome.message == (
+        f"{system.devices['S1'].location}: "  # the device whose channel it is
         "t = 0.040 s: plant 'Counting' gave device S1 channel 'v': expected int, got str"
     )
+    assert system.devices["S1"].location.line > 0
 
 
 class _Bare(Plant):

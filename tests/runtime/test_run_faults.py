@@ -165,6 +165,17 @@ def run_faulty(tmp_path: Path, *, plant: str = "none", block: str = "none") -> E
     )
 
 
+BLOCK_USE = '{call: "faultyblocks:scale"'
+
+
+def place(path: Path, marker: str) -> str:
+    """`file:line:col` of the first `marker` in the spec at `path` (where a run's error
+    is located)."""
+    lines = path.read_text().splitlines()
+    number, line = next((i, t) for i, t in enumerate(lines, 1) if marker in t)
+    return f"{path}:{number}:{line.index(marker) + 1}"
+
+
 def line_of(path: Path, marker: str) -> str:
     """`file:line` of the line of `path` that carries the comment `# FAULT marker`."""
     lines = path.read_text().splitlines()
@@ -196,6 +207,7 @@ def test_a_sound_run_ends_well(tmp_path):
 def test_a_block_raising_names_time_place_inputs_and_the_users_line(tmp_path):
     message = assert_ended_with_error(run_faulty(tmp_path, block="raise"))
     assert message.startswith(
+        f"{place(tmp_path / 'faults.yaml', BLOCK_USE)}: "
         "t = 0.030 s: a.c.Use: block 'scale' (faultyblocks:scale) raised "
         "ZeroDivisionError: float division by zero"
     )
@@ -207,6 +219,7 @@ def test_a_block_raising_names_time_place_inputs_and_the_users_line(tmp_path):
 def test_a_block_returning_nan_into_memory_is_refused_at_the_write(tmp_path):
     message = assert_ended_with_error(run_faulty(tmp_path, block="nan"))
     assert message == (
+        f"{place(tmp_path / 'faults.yaml', 'target: memory')}: "
         "t = 0.030 s: a.c.Use: refused to write memory.last = nan "
         "(result 'scaled' of block 'scale' (faultyblocks:scale)): "
         "expected a finite float, got nan"
@@ -217,6 +230,7 @@ def test_a_block_calling_sys_exit_does_not_end_the_process(tmp_path):
     ended = run_faulty(tmp_path, block="exit")
     message = assert_ended_with_error(ended)
     assert message.startswith(
+        f"{place(tmp_path / 'faults.yaml', BLOCK_USE)}: "
         "t = 0.030 s: a.c.Use: block 'scale' (faultyblocks:scale) raised SystemExit: 0"
     )
     assert message.endswith(
@@ -253,7 +267,10 @@ def test_the_plant_raising_in_its_constructor(tmp_path):
 )
 def test_the_plant_sensing_what_the_device_does_not_give(tmp_path, fault, problem):
     message = assert_ended_with_error(run_faulty(tmp_path, plant=fault))
-    assert message == f"t = 0.020 s: plant 'Faulty' gave device S {problem}"
+    assert message == (
+        f"{place(tmp_path / 'faults.yaml', 'S:')}: t = 0.020 s: plant 'Faulty' gave device S "
+        f"{problem}"
+    )
 
 
 def test_the_plant_raising_in_its_summary(tmp_path):

@@ -142,7 +142,12 @@ def test_reading_a_buffer_never_written_is_a_located_run_error(tmp_path):
     system = load(write_spec(tmp_path, text))
     outcome = Interpreter(system).run(20)
     assert outcome.reason == "error"
-    assert "never written" in outcome.message and "x" in outcome.message
+    where = system.subsystem("c").location  # the subsystem whose initial conditions read it
+    assert where is not None and where.line > 0
+    assert outcome.message.startswith(
+        f"{where}: t = 0.000 s: a.c: an initial condition reads 'count', which was never "
+        "written"
+    ), outcome.message
 
 
 def test_block_contract_violation_names_the_block(tmp_path):

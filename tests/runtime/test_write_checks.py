@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -230,6 +231,14 @@ INITS = {
 }
 
 
+def place(path: Path, marker: str) -> str:
+    """`file:line:col` of the first `marker` in the spec at `path` (where a run's error
+    is located)."""
+    lines = path.read_text().splitlines()
+    number, line = next((i, t) for i, t in enumerate(lines, 1) if marker in t)
+    return f"{path}:{number}:{line.index(marker) + 1}"
+
+
 def run_spec(tmp_path, kind: str, what: str, sent: str = "half"):
     """Run SPEC with field x (and y.v) of `kind`; c writes `what` to memory.x at every
     step, r sends `sent` in y.v from its third step."""
@@ -277,6 +286,7 @@ def test_a_bad_value_from_a_block_stops_the_run_at_its_write(tmp_path, kind, wha
     outcome = run_spec(tmp_path, kind, what)
     assert outcome.reason == "error" and outcome.t_ms == 0
     assert outcome.message == (
+        f"{place(tmp_path / 'spec.yaml', 'target: memory')}: "
         f"t = 0.000 s: a.c.Wait: refused to write memory.x = {shown} "
         f"(result 'out' of block 'source' (testblocks:emit)): {problem}"
     )
@@ -285,7 +295,10 @@ def test_a_bad_value_from_a_block_stops_the_run_at_its_write(tmp_path, kind, wha
 def test_a_bad_value_written_to_an_output_buffer_names_the_buffer(tmp_path):
     outcome = run_spec(tmp_path, "float", "half", sent="nan")
     assert outcome.reason == "error" and outcome.t_ms == 20  # steps >= 3: the third step
-    assert outcome.message.startswith("t = 0.020 s: a.r.Send: refused to write y.v = nan ")
+    assert outcome.message.startswith(
+        f"{place(tmp_path / 'spec.yaml', 'target: y')}: "
+        "t = 0.020 s: a.r.Send: refused to write y.v = nan "
+    )
     assert "block 'emit' (testblocks:emit)" in outcome.message
 
 
