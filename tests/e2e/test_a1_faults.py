@@ -1,11 +1,12 @@
 """The reference agent through the CLI on the short scenario with one fault of each kind.
 
-The first red cube slips out of the gripper 120 ms after it was lifted (it falls back on
-the belt), then the camera blacks out, freezes, the belt stops, jerks, and a cube is
-knocked sideways. The run must end as a finished run, with every fault counted in the
-report and printed, the slipped cube picked again and binned, and no other cube binned.
-This is one fixed case: with the slip 80 ms in, the same run loses the cube (a cube landing
-under the returning gripper may be struck: docs/reference-agent.md, "Faults of the world").
+The first red cube slips out of the gripper 80 or 120 ms after it was lifted (it flies on
+upwards and falls back on the belt past the gripper), then the camera blacks out, freezes,
+the belt stops, jerks, and a cube is knocked sideways. The run must end as a finished run,
+with every fault counted in the report and printed, the slipped cube picked again and
+binned, and no other cube binned. The 80 ms case lost the cube before `settle_first` (a
+Pick waits for a track of 4 measurements: c1 no longer goes back for a cube seen while it
+falls; docs/reference-agent.md, "Faults of the world").
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from tests.conftest import SPECS
 
 FAULTS = """
 faults:
-  gripper_slip: {at: [0], after_s: 0.12}
+  gripper_slip: {at: [0], after_s: AFTER_S}
   camera_blackout: {at: [4.0], duration_s: 1.0}
   frame_freeze: {at: [6.0], duration_s: 0.6}
   belt_stop: {at: [8.0], duration_s: 1.5}
@@ -29,12 +30,12 @@ faults:
 """
 
 
-@pytest.fixture(scope="module")
-def faulted_run(tmp_path_factory):
+@pytest.fixture(scope="module", params=["0.08", "0.12"], ids=["slip_at_80ms", "slip_at_120ms"])
+def faulted_run(request, tmp_path_factory):
     tmp = tmp_path_factory.mktemp("faults")
     scenario = tmp / "short_faults.yaml"
     short = (SPECS / "scenarios" / "short.yaml").read_text(encoding="utf-8")
-    scenario.write_text(short + FAULTS, encoding="utf-8")
+    scenario.write_text(short + FAULTS.replace("AFTER_S", request.param), encoding="utf-8")
     report = tmp / "report.json"
     result = CliRunner().invoke(
         app,
