@@ -5,8 +5,12 @@ parameters differ, and every vector of the arm follows its joint count."""
 from __future__ import annotations
 
 import copy
+import json
 from typing import Any
 
+from typer.testing import CliRunner
+
+from redcube.cli.main import app
 from redcube.spec.load import check_spec
 from redcube.spec.source import load_yaml
 from redcube.spec.templates import expanded
@@ -60,3 +64,38 @@ def test_the_sizes_follow_the_arm() -> None:
                 }
                 assert sizes <= {7}, use.id
 
+
+def test_a_short_run_drives_the_panda_to_the_first_cube(tmp_path) -> None:
+    """The reference agent runs the 7-joint arm end to end: 7-element motor vectors go to
+    the plant and come back, and c1 goes for the first red cube (14.1 s into the short
+    scenario's seed 1). It does not yet bin it (docs/reference-agent.md, "Another arm")."""
+    report, trace = tmp_path / "report.json", tmp_path / "trace.jsonl"
+    result = CliRunner().invoke(
+        app,
+        [
+            "run",
+            str(PANDA),
+            "--scenario",
+            str(SPECS / "scenarios" / "short.yaml"),
+            "--seed",
+            "1",
+            "--duration",
+            "14.5",
+            "--report",
+            str(report),
+            "--trace",
+            str(trace),
+            "--quiet",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(report.read_text())
+    assert data["behaviours"]["c1"]["selected"]["Pick"] >= 1
+    assert data["plant"]["non_targets_binned"] == 0
+    commands = [
+        json.loads(line)["writes"]["y_E"]["m_dp"]
+        for line in trace.read_text().splitlines()
+        if '"sub":"e1_1"' in line and '"y_E"' in line
+    ]
+    assert commands and all(len(m) == 7 for m in commands)
+    assert any(any(m) for m in commands)  # the arm was moved
