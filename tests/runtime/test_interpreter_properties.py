@@ -233,20 +233,28 @@ def test_a1_scripted_cycle_goes_free_busy_free():
         steps.append((result.behaviour, runner.memory["STATUS"], result.writes["y_e"]["w_e"]))
 
     where = [X_0E]
-    step(0.00, 0.08, measure=True)  # at the grasp pose: close
-    assert steps[-1] == ("Pick", "FREE", pytest.approx(0.05 - MEM["k"]))
-    step(0.01, 0.05)  # the fingers reach the cube
-    step(0.02, 0.05)  # and stall on it: taken
+    # settle_first: no closing before the track holds 4 measurements; then the command held
+    # in flight from the settling steps dies down over the grasp pose, and the fingers close
+    for i in range(40):
+        step(0.04 * i, 0.08, measure=True)
+        if steps[-1][2] != MEM["w_max"]:
+            break
+        assert steps[-1][:2] == ("Pick", "FREE")  # open, not yet closing
+    assert i >= 3  # not before the fourth measurement
+    assert steps[-1] == ("Pick", "FREE", pytest.approx(0.05 - MEM["k"]))  # at the grasp pose: close
+    t = 0.04 * i
+    step(t + 0.01, 0.05)  # the fingers reach the cube
+    step(t + 0.02, 0.05)  # and stall on it: taken
     assert steps[-1][:2] == ("Pick", "BUSY")
-    step(0.03, 0.05)  # far from the container: carry on, still gripping
+    step(t + 0.03, 0.05)  # far from the container: carry on, still gripping
     assert steps[-1] == ("Place", "BUSY", pytest.approx(0.05 - MEM["k"]))
     where[0] = MEM["T_0_P"] * MEM["T_EP_d"].inverse()
-    for i in range(10):  # over the container: once the command in flight has died down, open
-        step(0.04 + i * 0.01, 0.05)
+    for j in range(10):  # over the container: once the command in flight has died down, open
+        step(t + 0.04 + j * 0.01, 0.05)
         if steps[-1][2] == MEM["w_max"]:
             break
     assert steps[-1] == ("Place", "BUSY", MEM["w_max"])
-    step(0.2, 0.079)  # open: the cube is dropped
+    step(t + 0.2, 0.079)  # open: the cube is dropped
     assert steps[-1][:2] == ("Place", "FREE")
 
 
