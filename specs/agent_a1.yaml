@@ -283,9 +283,16 @@ agents:
                     label: clear the view
                     in: {X_0E: X_0E_hat, X_0W: T_0_W}
                     params: {view_min: [-0.45, 0.15], view_max: [-0.03, 0.65]}
+                  - call: redcube.agents.a1.tracking:lift_first
+                    label: rise first
+                    extension: >-
+                      a Pick given up low over a crowded belt left the gripper among the cubes;
+                      it rises clear of them before it goes to the waiting pose
+                    in: {X_0E: X_0E_hat}
+                    params: {safe_z: 0.20, near_m: 0.05}
                   - call: redcube.agents.a1.control:regulator
                     label: regulator R
-                    in: {error: error}
+                    in: {error: target}
                     params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002, tolerance_rad: 0.035, gain: 0.7}
                 set: {T_E_dpc: motion, n_d: n_d, w_e: w_max}
               - target: memory
@@ -339,10 +346,20 @@ agents:
                     in: {target: routed, aligned: direct_next, v: v_next, n: n_next, X_0E: X_0E_hat,
                          X_0W: T_0_W}
                     params: {settle_n: 4, view_min: [-0.45, 0.15], view_max: [-0.03, 0.65]}
+                  - call: redcube.agents.a1.tracking:keep_clear_of_neighbours
+                    label: clear of the cubes around
+                    extension: >-
+                      on a crowded belt the gripper, low over the cube, went sideways through
+                      the cubes next to it: when the track started again on another cube, and
+                      when it followed a prediction unseen for longer than a grasp takes; it now
+                      rises first, and holds above a cube it has not seen for 0.4 s
+                    in: {target: settled, aligned: settled_aligned, X_0E: X_0E_hat, t_p: t_p_next,
+                         n: n_next}
+                    params: {unseen_s: 0.4, n_min: 4, hover_m: 0.10, clear_z: 0.20, near_m: 0.05}
                   - call: redcube.agents.a1.tracking:tracking_regulator
                     label: regulator R
                     extension: R for a moving target; 'arrived' stands for the seed's zero motion
-                    in: {error: settled, v: settled_v, X_0E: X_0E_hat, aligned: settled_aligned}
+                    in: {error: held, v: settled_v, X_0E: X_0E_hat, aligned: held_aligned}
                     params: {period_s: 0.01, max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002,
                              tolerance_rad: 0.035, gain: 0.6}
                   - call: redcube.agents.a1.grasp:grip

@@ -34,8 +34,8 @@ def a1():
             "spec",
             ("agents", "a1", "subsystems", "c1", "memory", "k", "meaning"),
         ),
-        ("c1.Pick.tracking_regulator.gain", "spec", (*PICK, 7, "params", "gain")),
-        ('c1.Pick."regulator R".gain', "spec", (*PICK, 7, "params", "gain")),
+        ("c1.Pick.tracking_regulator.gain", "spec", (*PICK, 8, "params", "gain")),
+        ('c1.Pick."regulator R".gain', "spec", (*PICK, 8, "params", "gain")),
         ("c1.Pick.redcube.agents.a1.grasp:grip.x", "spec", None),  # dots split the call
         ("R1.params.fov_deg", "spec", ("devices", "R1", "params", "fov_deg")),
         ("E1.period_ms", "spec", ("devices", "E1", "period_ms")),

@@ -112,7 +112,10 @@ def test_the_diagram_and_the_description_show_both_agents_and_their_link(tmp_pat
     assert "1 inter-agent buffer" in text
     assert "`a2`: an instance of the agent template `picker`" in text
     assert "`subsystems.c1.behaviours.Pick.transitions.2` (added)" in text
-    assert "`subsystems.c1.behaviours.Pick.transitions.0.blocks.9` (added)" in text
+    # a2's yielding block comes after the reference's blocks of that transition
+    pick = load_spec(SPECS / "agent_a1.yaml").agents["a1"].subsystems["c1"].behaviours["Pick"]
+    added = len(pick.transitions[0].blocks)
+    assert f"`subsystems.c1.behaviours.Pick.transitions.0.blocks.{added}` (added)" in text
 
 
 def _params(agent, behaviour: str, call: str) -> dict:

@@ -224,6 +224,72 @@ def approach_from_above(
 
 
 @transition_block(
+    reads={
+        "target": "pose",
+        "aligned": "bool",
+        "error": "pose",
+        "X_0E": "pose",
+        "t": "float",
+        "t_p": "float",
+        "n": "int",
+        "closing": "bool",
+    },
+    writes={"held": "pose", "held_aligned": "bool"},
+    params=("unseen_s", "n_min", "hover_m", "clear_z", "near_m"),
+    latex=r"{}^{E}T_{h} = \mathrm{clear}\left({}^{E}T_{a},\ {}^{E}T_{d,c},\ t - \hat t_G\right)",
+)
+def keep_clear_of_neighbours(
+    target: pin.SE3,
+    aligned: bool,
+    error: pin.SE3,
+    X_0E: pin.SE3,
+    t: float,
+    t_p: float,
+    n: int,
+    closing: bool,
+    unseen_s: float = 0.4,
+    n_min: int = 0,
+    hover_m: float = 0.10,
+    clear_z: float = 0.20,
+    near_m: float = 0.05,
+) -> dict[str, object]:
+    """The approach's target, kept from sweeping the fingers through the cubes around
+    the one picked. Until the fingers close:
+
+    - when the cube has not been seen for `unseen_s` (and its track holds at least `n_min`
+      measurements: a younger one is `settle_first`'s, which sends the gripper away), the
+      target is `hover_m` above the predicted grasp pose, not the grasp pose itself. Near
+      the grasp the gripper hides the cube and the track coasts on the belt's speed, and a
+      grasp closes about 0.2 s after the last sight; a track that coasts longer is of a
+      cube the fingers met, or one the camera no longer finds, and followed at the grasp
+      height it swept the open fingers along the belt. Held above it, the gripper waits
+      for the cube to be seen again, or for the Pick to give it up (`pick_status`);
+    - when the gripper is below `clear_z` (frame 0; the top of a 60 mm cube on the belt
+      is at 0.16 m) and the target lies more than `near_m` away horizontally, the target is
+      straight above the gripper: it rises clear of the cubes before it crosses them. The
+      track starts again on another cube when its own is hidden for a while, and the
+      target then jumps 0.1 m or more along the belt; the approach's cone raises the
+      target, but the gripper went there in a straight line, low, through the cubes.
+
+    `held_aligned` is `aligned` when the target is the approach's, else false.
+    """
+    if closing:
+        return {"held": target, "held_aligned": bool(aligned)}
+    if (t - t_p) > unseen_s and n >= n_min:
+        X_0D = X_0E * error  # the grasp pose in frame 0
+        X_0A = pin.SE3(X_0D.rotation, X_0D.translation + hover_m * _Z)
+        aligned = False
+    else:
+        X_0A = X_0E * target
+    p = X_0E.translation
+    d_xy = float(np.linalg.norm((X_0A.translation - p)[:2]))
+    if d_xy > near_m and p[2] < clear_z - 0.01:
+        up = np.array([p[0], p[1], max(clear_z, float(X_0A.translation[2]))])
+        return {"held": X_0E.actInv(pin.SE3(X_0E.rotation, up)), "held_aligned": False}
+    return {"held": X_0E.actInv(X_0A), "held_aligned": bool(aligned)}
+
+
+@transition_block(
     reads={"error": "pose", "X_0E": "pose"},
     writes={"target": "pose", "direct": "bool"},
     params=("safe_z", "near_m"),
