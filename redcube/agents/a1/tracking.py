@@ -281,11 +281,9 @@ def keep_clear_of_neighbours(
         aligned = False
     else:
         X_0A = X_0E * target
-    p = X_0E.translation
-    d_xy = float(np.linalg.norm((X_0A.translation - p)[:2]))
-    if d_xy > near_m and p[2] < clear_z - 0.01:
-        up = np.array([p[0], p[1], max(clear_z, float(X_0A.translation[2]))])
-        return {"held": X_0E.actInv(pin.SE3(X_0E.rotation, up)), "held_aligned": False}
+    via = _straight_up(X_0E, X_0A, clear_z, near_m)  # as lift_first does
+    if via is not None:
+        return {"held": via, "held_aligned": False}
     return {"held": X_0E.actInv(X_0A), "held_aligned": bool(aligned)}
 
 
@@ -303,12 +301,21 @@ def lift_first(
     While more than `near_m` from the target horizontally and below `safe_z`, the target
     is straight above the current position (`direct` false: a via point).
     """
-    X_0D = X_0E * error
-    d_xy = float(np.linalg.norm((X_0D.translation - X_0E.translation)[:2]))
-    if d_xy > near_m and X_0E.translation[2] < safe_z - 0.01:
-        up = np.array([X_0E.translation[0], X_0E.translation[1], max(safe_z, X_0D.translation[2])])
-        return {"target": X_0E.actInv(pin.SE3(X_0E.rotation, up)), "direct": False}
+    via = _straight_up(X_0E, X_0E * error, safe_z, near_m)
+    if via is not None:
+        return {"target": via, "direct": False}
     return {"target": error, "direct": True}
+
+
+def _straight_up(X_0E: pin.SE3, X_0D: pin.SE3, safe_z: float, near_m: float) -> pin.SE3 | None:
+    """The via point straight above the gripper (in its frame E) while it is below `safe_z`
+    and more than `near_m` from `X_0D` horizontally; None once it may go there directly."""
+    p = X_0E.translation
+    d_xy = float(np.linalg.norm((X_0D.translation - p)[:2]))
+    if d_xy > near_m and p[2] < safe_z - 0.01:
+        up = np.array([p[0], p[1], max(safe_z, float(X_0D.translation[2]))])
+        return X_0E.actInv(pin.SE3(X_0E.rotation, up))
+    return None
 
 
 @transition_block(
