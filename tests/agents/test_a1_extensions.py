@@ -37,6 +37,18 @@ def track(**kw):
     return tracking.track_cube(**args)
 
 
+def state_of(out):
+    """The track's state after a step, as the next step's inputs (memory carries it on)."""
+    return dict(
+        p=out["p_next"],
+        v=out["v_next"],
+        t_p=out["t_p_next"],
+        w_f=out["w_next"],
+        yaw_f=out["yaw_next"],
+        n=out["n_next"],
+    )
+
+
 def test_first_measurement_starts_a_track_and_predicts_ahead_by_the_lead():
     out = track()
     assert out["n_next"] == 1 and out["t_p_next"] == 1.0 and out["w_next"] == 0.05
@@ -54,12 +66,7 @@ def test_second_measurement_gives_the_belt_velocity_and_the_prediction_moves_wit
         X_CG=cube_in_camera(-0.296, 0.4),
         t_img=1.04,
         t=1.05,
-        p=first["p_next"],
-        v=first["v_next"],
-        t_p=first["t_p_next"],
-        w_f=first["w_next"],
-        yaw_f=first["yaw_next"],
-        n=first["n_next"],
+        **state_of(first),
     )
     np.testing.assert_allclose(second["v_next"], [0.1, 0.0, 0.0], atol=1e-9)
     # Predicted at t + lead = 1.06, 20 ms after the image: 2 mm further.
@@ -267,12 +274,7 @@ def test_a_young_track_that_would_rush_along_starts_again():
         X_CG=cube_in_camera(-0.292, 0.4),  # 8 mm in 40 ms: 0.2 m/s
         t_img=1.04,
         t=1.05,
-        p=first["p_next"],
-        v=first["v_next"],
-        t_p=first["t_p_next"],
-        w_f=first["w_next"],
-        yaw_f=first["yaw_next"],
-        n=first["n_next"],
+        **state_of(first),
     )
     again = track(restart_speed=0.15, **rushing)
     assert again["n_next"] == 1 and again["t_p_next"] == 1.04
@@ -304,12 +306,7 @@ def test_a_young_track_whose_cube_shrinks_starts_again():
         t_img=1.04,
         t=1.05,
         w=0.064,
-        p=first["p_next"],
-        v=first["v_next"],
-        t_p=first["t_p_next"],
-        w_f=first["w_next"],
-        yaw_f=first["yaw_next"],
-        n=first["n_next"],
+        **state_of(first),
     )
     again = track(restart_w_m=0.002, **falling)
     assert again["n_next"] == 1 and again["t_p_next"] == 1.04 and again["w_next"] == 0.064
