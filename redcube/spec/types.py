@@ -48,11 +48,6 @@ class ValueType:
         return f"{text} [{self.unit}]" if self.unit else text
 
     @property
-    def is_finite(self) -> bool:
-        """Whether the type has a finite domain the checker can enumerate."""
-        return kind_of(self).enumerable
-
-    @property
     def is_numeric(self) -> bool:
         return kind_of(self).numeric
 
@@ -972,14 +967,3 @@ def unit_text(vtype: ValueType) -> str | None:
 
 def without_unit(vtype: ValueType) -> str:
     return str(dataclasses.replace(vtype, unit=None))
-
-
-def from_trace(decl: Mapping[str, Any]) -> ValueType | None:
-    """The ValueType a trace's header declares ({kind, unit, size, values}), None if unknown."""
-    kind = decl.get("kind")
-    if kind not in REGISTRY:
-        return None
-    size = decl.get("size")
-    return ValueType(str(kind), unit=decl.get("unit"),
-                     size=size if isinstance(size, int) else None,
-                     values=tuple(str(v) for v in decl.get("values") or ()))
