@@ -95,7 +95,7 @@ class _Locals(dict[str, Any]):
         raise UnproducedResult(name)
 
 
-@dataclass
+@dataclass(slots=True)
 class Ctx:
     """What conditions and blocks read during one step."""
 
@@ -107,7 +107,7 @@ class Ctx:
     locals: dict[str, Any] = field(default_factory=_Locals)
 
 
-@dataclass
+@dataclass(slots=True)
 class StepResult:
     """What one step asks the commit phase to apply."""
 

@@ -30,7 +30,7 @@ from redcube.runtime.faults import describe, internal_fault, plant_fault
 from redcube.runtime.observe import Observer, RunView
 from redcube.runtime.trace import TraceWriter
 from redcube.spec import ir
-from redcube.spec.types import conforms
+from redcube.spec.types import conforms, write_check
 
 STEP_CLOCK = time.thread_time_ns
 """What a step is charged: the CPU time of the thread running it (selection, transition
@@ -137,6 +137,7 @@ class Interpreter:
             for d in system.devices.values()
             if self._readers(subs, d.name)
         ]
+        self._channel_checks = {d.name: channel_checks(d) for d in system.devices.values()}
         self.tick = 0
         self.duration_ms: int | None = None
         self.observers = tuple(observers)
@@ -233,6 +234,8 @@ class Interpreter:
             raise plant_fault(self.plant, f"sensing {device}", t_ms, exc) from None
         if values is None:
             return None
+        if type(values) is dict and _accepted(self._channel_checks[device], values):
+            return values
         problem = check_sensed(decl, values)
         if problem is not None:
             raise RunError(
@@ -383,6 +386,34 @@ class Interpreter:
 def observer_fault(observer: Observer, t_ms: int, exc: BaseException) -> RunError:
     """The RunError for an observer (a video, a recording) that raised."""
     return RunError(f"t = {t_ms / 1000:.3f} s: {observer.name} failed: {describe(exc)}")
+
+
+class _Misfit(Exception):
+    """A sensed value the fast path does not accept (`check_sensed` then says why)."""
+
+
+def _misfit(value: Any) -> Any:
+    raise _Misfit
+
+
+def channel_checks(device: ir.Device) -> tuple[tuple[str, Callable[[Any], Any]], ...]:
+    """The fast path of `check_sensed`, made once per device: each output channel with its
+    type's write check (`Kind.write_check`: a few hundred nanoseconds for the common
+    representation), which raises _Misfit for anything it does not accept."""
+    return tuple((ch, write_check(f.vtype, _misfit)) for ch, f in device.outputs.items())
+
+
+def _accepted(checks: tuple[tuple[str, Callable[[Any], Any]], ...], values: dict[str, Any]) -> bool:
+    """Whether a reading has exactly the channels and each passes its fast check: sound,
+    not complete — a reading it does not accept goes to `check_sensed`, which decides."""
+    if len(values) != len(checks):
+        return False
+    try:
+        for ch, check in checks:
+            check(values[ch])
+    except (_Misfit, KeyError):
+        return False
+    return True
 
 
 def check_sensed(device: ir.Device, values: Any) -> str | None:
