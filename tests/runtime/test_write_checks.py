@@ -314,3 +314,55 @@ def test_the_write_checks_need_no_debug_and_say_the_same_with_it(tmp_path):
     assert outcome.reason == "error" and "memory.x = nan" in outcome.message
     debug = Interpreter(load(tmp_path / "spec.yaml"), check_contracts=True).run(100)
     assert debug.message == outcome.message
+
+
+# -- a plant's readings: the same fast path before check_sensed ---------------------------
+def _device(**channels: ValueType):
+    from redcube.spec import ir
+
+    return ir.Device(
+        name="D",
+        kind="real_receptor",
+        period_ms=1,
+        inputs={},
+        outputs={ch: ir.Field(ch, vtype) for ch, vtype in channels.items()},
+        params={},
+    )
+
+
+READING_TYPES = {"f": FLOAT, "i": INT, "b": BOOL, "e": ENUM, "v": VECTOR, "p": POSE, "img": IMAGE}
+
+
+@given(
+    reading=st.dictionaries(
+        st.sampled_from([*READING_TYPES, "extra"]),
+        st.one_of(VALUES, st.just(np.zeros((4, 5, 3), dtype=np.uint8))),
+        max_size=8,
+    )
+)
+def test_a_reading_the_fast_path_accepts_is_one_check_sensed_accepts(reading):
+    from redcube.runtime.engine import _accepted, channel_checks, check_sensed
+
+    device = _device(**READING_TYPES)
+    if _accepted(channel_checks(device), reading):
+        assert check_sensed(device, reading) is None
+
+
+def test_the_fast_path_accepts_the_usual_reading_and_hands_the_rest_to_check_sensed():
+    from redcube.runtime.engine import _accepted, channel_checks, check_sensed
+
+    device = _device(m=VECTOR, w=FLOAT)
+    checks = channel_checks(device)
+    assert _accepted(checks, {"m": np.zeros(6), "w": 0.08})
+    for reading in (
+        {"m": np.zeros(6)},  # a channel missing
+        {"m": np.zeros(6), "w": 0.08, "x": 1.0},  # one undeclared
+        {"m": vector_with(2, math.nan), "w": 0.08},  # not finite
+        {"m": np.zeros(6), "w": math.inf},
+        {"m": np.zeros(5), "w": 0.08},  # the wrong size
+    ):
+        assert not _accepted(checks, reading)
+        assert check_sensed(device, reading) is not None
+    # not accepted by the fast path, yet it fits: check_sensed decides
+    odd = {"m": np.zeros(6, dtype=np.float32), "w": np.float64(0.08)}
+    assert not _accepted(checks, odd) and check_sensed(device, odd) is None
