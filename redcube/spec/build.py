@@ -380,7 +380,13 @@ class Builder:
             fm.extension,
             self.doc.locate(path, key=True),
             derived,
+            self.device_param(path + ("init",)) if memory else None,
         )
+
+    def device_param(self, path: P) -> str | None:
+        """"R1's pose" where the value at `path` is that device parameter, else None."""
+        found = self.doc.device_refs.get(tuple(path))
+        return f"{found[0]}'s {found[1]}" if found is not None else None
 
     def initial_value(
         self, vtype: ValueType, data: Any, path: P, agent: str | None = None
@@ -1052,6 +1058,11 @@ class BehaviourBuilder:
             bm.latex or decl.latex,
             bm.extension,
             self.b.doc.locate(path),
+            {
+                k: found
+                for k in params
+                if (found := self.b.device_param(path + ("params", k))) is not None
+            },
         )
 
     def sized(self, bm: BlockModel, decl: Any, params: Mapping[str, Any], path: P) -> Any:

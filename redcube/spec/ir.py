@@ -28,6 +28,7 @@ class Field:
     extension: str | None = None
     location: Location | None = None
     derived: str | None = None  # e.g. "c1 step / e1_1 step" for a period_ratio initial value
+    device_param: str | None = None  # e.g. "R1's pose": the initial value is that parameter
 
 
 @dataclass(frozen=True)
@@ -85,6 +86,8 @@ class BlockUse:
     latex: str | None = None
     extension: str | None = None
     location: Location | None = None
+    device_params: Mapping[str, str] = field(default_factory=dict)
+    """The parameters that are a device's (`{device_param: ...}`), e.g. robot -> "E1's robot"."""
 
 
 @dataclass(frozen=True)

@@ -116,6 +116,9 @@ class LocatedDoc:
     text: str = ""
     texts: dict[str, str] = field(default_factory=dict)
     """The text of the other files some of the data comes from (templates), by file name."""
+    device_refs: dict[Path_, tuple[str, str]] = field(default_factory=dict)
+    """Where a device parameter was put in (`{device_param: ...}`, redcube.spec.devparams):
+    the device and the parameter's key path, so the description can name it."""
 
     def text_of(self, file: str) -> str:
         """The text of `file`: this document's, or that of a file its templates come from."""

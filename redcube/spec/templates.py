@@ -151,8 +151,12 @@ def source_schema() -> dict[str, Any]:
     that any value may be a text holding a `${PARAM}`, and a mapping's keys may too."""
     schema = SourceSpecModel.model_json_schema(by_alias=True)
     defs = schema["$defs"]
-    size = defs["FieldModel"]["properties"]["size"]  # or a device parameter's length
-    defs["FieldModel"]["properties"]["size"] = {"anyOf": [size, _DEVICE_PARAM]}
+    defs["DeviceParam"] = _DEVICE_PARAM
+    field = defs["FieldModel"]["properties"]
+    size = field["size"]  # or a device parameter's length
+    field["size"] = {"anyOf": [size, {"$ref": "#/$defs/DeviceParam"}]}
+    # an initial value is any value, a device parameter's among them (said for editors)
+    field["init"] = {**field["init"], "anyOf": [{"$ref": "#/$defs/DeviceParam"}, {}]}
     for name in list(defs):
         defs[f"Templated{name}"] = _templated(defs[name])
     body = defs["TemplateModel"]["properties"]
@@ -167,7 +171,15 @@ def source_schema() -> dict[str, Any]:
 
 _DEVICE_PARAM = {
     "type": "object",
-    "properties": {"device_param": {"type": "string"}},
+    "properties": {
+        "device_param": {
+            "type": "string",
+            "pattern": r"^[^.\s]+(\.[^.\s]+)*$",
+            "description": "NAME or NAME.KEY...: a parameter of the device the subsystem (or "
+            "the device's channel) is connected to; DEVICE.NAME...: of a device of the "
+            "subsystem's own agent (in an instance, the device it binds for the template's)",
+        }
+    },
     "required": ["device_param"],
     "additionalProperties": False,
     "description": "a device parameter's value (redcube.spec.devparams)",
@@ -263,6 +275,11 @@ class ExpandedDoc(LocatedDoc):
         default_factory=dict
     )
     """For a text that had values put in: (the text, as written, the spans replaced)."""
+    device_names: Mapping[Path_, Mapping[str, str | None]] = field(default_factory=dict)
+    """Per instance (its path), what its template's devices are in the instance: a device
+    the template's buffers name, to the one the instance's buffers name there instead (None:
+    to several). `{device_param: DEVICE.NAME}` written in the template reads the instance's
+    device (redcube.spec.devparams)."""
 
     def as_written(self, path: Sequence[str | int], col: int, text: str) -> tuple[int, str]:
         """Column `col` of the text at `path` in the text as the template writes it (a column
@@ -618,6 +635,7 @@ class _Expander:
         self.devices: dict[str, Any] = {}
         self.current: Location | None = None  # the instance being expanded
         self.written: dict[Path_, tuple[str, str, tuple[tuple[int, int, int, int], ...]]] = {}
+        self.device_names: dict[Path_, dict[str, str | None]] = {}
 
     def error(self, where: Location, message: str, hint: str | None = None) -> None:
         self.errors.append(Diagnostic(where, message, hint=hint))
@@ -759,8 +777,15 @@ class _Expander:
                            hint="patch: {subsystems: {c: {memory: {k: {init: 2}}}}}")
                 return None
             changes: list[tuple[str, str]] = []
+            before = _device_peers(body, kind)
             body = self.merge(body, raw["patch"], src.at("patch"), (), out, name, changes)
             self.instances[number] = replace(self.instances[number], patched=tuple(changes))
+            renamed = _renamed_devices(before, _device_peers(body, kind))
+            nested = self.device_names.get(out, {})  # a body that is an instance itself
+            renamed.update({d: None if m is None else renamed.get(m, m)
+                            for d, m in nested.items()})
+            if renamed:
+                self.device_names[out] = renamed
         return body
 
     def merge(self, base: dict[str, Any], patch: dict[str, Any], src: _Src, rel: Path_,
@@ -1026,6 +1051,35 @@ class _Expander:
         return self.text(key, where, ctx)
 
 
+def _device_peers(body: Any, kind: str) -> dict[tuple[str, str, str], str]:
+    """(subsystem, inputs|outputs, buffer) -> the peer it names, where that is a plain name
+    (a device; a subsystem's buffer is SUB.BUFFER) in an agent's or a subsystem's body."""
+    if not isinstance(body, dict):
+        return {}
+    subs = body.get("subsystems") if kind == "agent" else {"": body}
+    out: dict[tuple[str, str, str], str] = {}
+    for sname, sub in subs.items() if isinstance(subs, dict) else ():
+        for section, peer in (("inputs", "from"), ("outputs", "to")):
+            buffers = sub.get(section) if isinstance(sub, dict) else None
+            for bname, buffer in buffers.items() if isinstance(buffers, dict) else ():
+                name = buffer.get(peer) if isinstance(buffer, dict) else None
+                if isinstance(name, str) and name and "." not in name:
+                    out[(str(sname), section, str(bname))] = name
+    return out
+
+
+def _renamed_devices(before: Mapping[tuple[str, str, str], str],
+                     after: Mapping[tuple[str, str, str], str]) -> dict[str, str | None]:
+    """The template's devices an instance's patch binds elsewhere: each to the one device its
+    buffers name after the patch, or None if they name several."""
+    found: dict[str, set[str]] = {}
+    for buffer, device in before.items():
+        if buffer in after:
+            found.setdefault(device, set()).add(after[buffer])
+    return {device: (next(iter(now)) if len(now) == 1 else None)
+            for device, now in found.items() if now != {device}}
+
+
 def _noted(where: Location, note: str) -> Location:
     return InstanceLocation(where.file, where.line, where.col, note) if note else where
 
@@ -1089,6 +1143,7 @@ def expand(doc: LocatedDoc) -> LocatedDoc:
     return ExpandedDoc(out, doc.file, expander.keys, expander.values, doc.text,
                        texts={**doc.texts, **reader.texts},
                        instances=tuple(expander.instances), written=expander.written,
+                       device_names=expander.device_names,
                        warnings=tuple(d for d in reader.errors if d.severity == "warning"))
 
 
