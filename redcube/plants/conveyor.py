@@ -13,6 +13,13 @@ frame: a link, and `tcp_offset`, the TCP's pose in it), `gear_ratios`, `home` (t
 angles at start) and `base` (its pose in the world);
 the effector's blocks read the same parameter (`{device_param: robot}`).
 
+E1's `container` is the arm's container (`pose`, `inner_size`, `wall_height`,
+`wall_thickness`), its pose in the arm's frame 0, and a camera's `frame` names the arm
+whose frame 0 its `pose` is in (none: the world's): so each pose is written once, where the
+agent reads it too (`{device_param: E1.container.pose}`, `{device_param: R1.pose}`), in the
+frame it knows them in; the plant puts them in the world through the arm's base. A pose
+given both there and in `plant.params` is refused.
+
 `plant.params.arms` and `plant.params.cameras` name several arms (each with its base pose
 and its own container) and several cameras instead: every one is a device of that name,
 declared like E1 and R1 and read the same way.
@@ -47,6 +54,8 @@ from redcube.runtime.observe import RunView, camera_reports
 ARM_PARAMS = {
     "robot": "the arm's description: urdf, joints, fingers, tcp, tcp_offset, gear_ratios, "
     "home, base, inertia",
+    "container": "the arm's container: pose (in the arm's frame 0, its base frame), "
+    "inner_size, wall_height, wall_thickness",
 }
 ROBOT_KEYS = {
     "urdf": "urdf_path",
@@ -68,6 +77,7 @@ CAMERA_PARAMS = {
     "near": "near clipping plane (m)",
     "far": "far clipping plane (m)",
     "pose": "the optical frame in frame 0 (x right, y down, z forward)",
+    "frame": "the arm whose frame 0 (its base frame) the pose is in (default: the world's)",
 }
 DEFAULT_IMAGE = (640, 480)
 
@@ -133,9 +143,7 @@ class ConveyorCellPlant(Plant):
         super().__init__(request)
         from redcube.plant import ConveyorCell, load_scenario
 
-        config, problems = _config(request)
-        if config is None:  # check() refused it already; kept for direct use
-            raise ValueError("; ".join(p.message for p in problems))
+        config = cell_config(request)  # check() refused a bad one already
         scenario = load_scenario(request.scenario) if request.scenario is not None else None
         self.cell = ConveyorCell(config, scenario, seed=request.seed, gui=request.gui)
         self.arms = [name for name in self.cell.arms if name in request.devices]
@@ -334,6 +342,16 @@ def cell_params(request: PlantRequest) -> dict[str, Any]:
         if entry is not None:
             for key, value in robot.items():
                 entry[ROBOT_KEYS.get(key, f"robot.{key}")] = copy.deepcopy(value)
+    for name in arm_names:
+        arm = request.devices.get(name)
+        container = arm.params.get("container") if arm is not None else None
+        if not isinstance(container, Mapping):
+            continue
+        entry = _entry(data, "arms", name, "container")
+        if entry is not None and "arms" in data:
+            entry = entry.setdefault("container", {})
+        if isinstance(entry, dict):
+            entry.update(copy.deepcopy(dict(container)))
     for name in camera_names:
         device = request.devices.get(name)
         if device is None:
@@ -360,6 +378,16 @@ def _entry(data: dict[str, Any], many: str, name: str, one: str) -> dict[str, An
     return entry if isinstance(entry, dict) else None
 
 
+def cell_config(request: PlantRequest) -> Any:
+    """The cell's configuration (`redcube.plant.CellConfig`) the spec describes: its
+    `plant.params` and its devices' parameters, every pose in the world; ValueError with
+    the problems when there are any (`check` locates them)."""
+    config, problems = _config(request)
+    if config is None:
+        raise ValueError("; ".join(p.message for p in problems))
+    return config
+
+
 def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
     """The cell's configuration, or None and the problems located in the spec."""
     from pydantic import ValidationError
@@ -369,6 +397,7 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
     problems: list[Problem | Diagnostic] = []
     for loc, message, key, hint in layout_problems(request.params):
         problems.append(Problem(("plant", "params", *loc), message, hint, key=key))
+    problems += _given_twice(request)
     if problems:
         return None, problems
     data = cell_params(request)
@@ -407,6 +436,9 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
                 )
                 problems.append(Problem(where, f"arm {robot_key}: {exc}"))
                 return None, problems
+    problems += _into_the_world(request, data)
+    if problems:
+        return None, problems
     bad = _non_finite(data)
     if bad is not None:
         problems.append(Problem(_spec_path(request, bad), "a number here is not finite"))
@@ -426,6 +458,122 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
             )
         )
     return (None if problems else config), problems
+
+
+def _given_twice(request: PlantRequest) -> list[Problem]:
+    """A container's or a camera's setting given in its device's parameters and in the
+    cell's too: refused (the device's is the one the design reads)."""
+    from redcube.plant.config import device_names
+
+    params = request.params
+    arm_names, camera_names = device_names(params)
+    out: list[Problem] = []
+    for names, many, one, key, keys in (
+        (arm_names, "arms", "container", "container", None),
+        (camera_names, "cameras", "camera", None, ("pose", "frame")),
+    ):
+        for name in names:
+            device = request.devices.get(name)
+            mine = (
+                device.params.get(key)
+                if key and device is not None
+                else (device.params if device is not None else None)
+            )
+            entries = params.get(many)
+            if isinstance(entries, Mapping):
+                at: tuple[str, ...] = (many, name)
+                cell = entries.get(name)
+                if key and isinstance(cell, Mapping):
+                    cell, at = cell.get(key), (*at, key)
+            else:
+                at, cell = (one,), params.get(one)
+            if not isinstance(mine, Mapping) or not isinstance(cell, Mapping):
+                continue
+            for k in keys or mine:
+                if k in mine and k in cell:
+                    spot = ("devices", name, "params", *((key,) if key else ()), k)
+                    out.append(
+                        Problem(
+                            spot,
+                            f"{name}'s {key + ' ' if key else ''}{k} is given twice: here and "
+                            f"in plant.params.{'.'.join((*at, k))}",
+                            hint="give it once, in the device's parameters (the design reads "
+                            "it there)",
+                        )
+                    )
+    return out
+
+
+def _into_the_world(request: PlantRequest, data: dict[str, Any]) -> list[Problem]:
+    """The poses written in an arm's frame 0 put in the world through the arm's base (bases
+    and camera poses already in URDF form): a container of the arm's device parameters, a
+    camera whose `frame` names an arm."""
+    bases = {
+        name: arm.get("base", "identity") if isinstance(arm, dict) else "identity"
+        for name, arm, _ in _arm_entries(data)
+    }
+    out: list[Problem] = []
+    for name, arm, _ in _arm_entries(data):
+        device = request.devices.get(name)
+        mine = device.params.get("container") if device is not None else None
+        box = (
+            arm.get("container")
+            if isinstance(arm, dict) and "arms" in data
+            else data.get("container")
+        )
+        if not isinstance(mine, Mapping) or "pose" not in mine or not isinstance(box, dict):
+            continue
+        try:
+            box["pose"] = _in_world(bases[name], box["pose"])
+        except ValueError as exc:
+            where = ("devices", name, "params", "container", "pose")
+            out.append(Problem(where, f"container pose: {exc}"))
+    cameras = data.get("cameras")
+    entries = (
+        [(name, c, ("cameras", name)) for name, c in cameras.items()]
+        if isinstance(cameras, dict)
+        else [("R1", data.get("camera"), ("camera",))]
+    )
+    for name, camera, at in entries:
+        if not isinstance(camera, dict) or "frame" not in camera:
+            continue
+        frame = camera.pop("frame")
+        device = request.devices.get(name)
+        where = (
+            ("devices", name, "params", "frame")
+            if device is not None and "frame" in device.params
+            else ("plant", "params", *at, "frame")
+        )
+        if not isinstance(frame, str) or frame not in bases:
+            from redcube.spec.source import did_you_mean
+
+            shown = frame if isinstance(frame, str) else json.dumps(frame)[:40]
+            out.append(
+                Problem(
+                    where,
+                    f"camera {name}'s pose is given in the frame of '{shown}', which is not an "
+                    "arm of the cell",
+                    hint=(did_you_mean(frame, bases) if isinstance(frame, str) else None)
+                    or f"its arms: {', '.join(bases)}",
+                )
+            )
+            continue
+        if "pose" in camera:
+            camera["pose"] = _in_world(bases[frame], camera["pose"])
+    return out
+
+
+def _in_world(base: Any, local: Any) -> dict[str, list[float]]:
+    """A pose given in an arm's frame 0, in the world: base · local (ValueError: bad pose)."""
+    import pinocchio as pin
+
+    from redcube.spec.types import pose_from_yaml
+
+    world = pose_from_yaml(base) * pose_from_yaml(local)
+    return {  # + 0.0: no -0.0
+        "xyz": [float(v) + 0.0 for v in world.translation],
+        "rpy": [float(v) + 0.0 for v in pin.rpy.matrixToRpy(world.rotation)],
+    }
 
 
 def _arm_entries(data: dict[str, Any]) -> list[tuple[str, Any, tuple[str, ...]]]:
