@@ -74,6 +74,10 @@ devices:
         gear_ratios: [100, 100, 100, 100, 100, 100]
         home: [1.421, -1.8055, 1.806, -1.5713, -1.5708, -0.1498]
         base: identity
+      # The arm's container, where c1 releases the cubes ({device_param: E1.container.pose}),
+      # stated once: its pose is the centre of its inside bottom, in the arm's frame 0.
+      container:
+        pose: {xyz: [0.35, -0.15, 0.0], rpy: [0, 0, 0]}
   R1:
     kind: real_receptor
     period_ms: 40
@@ -90,8 +94,9 @@ devices:
       height: 480
       fov_deg: 45
       # The camera's optical frame (x right, y down, z forward) in frame 0: 0.45 m above
-      # the belt's upstream half, looking straight down.
-      pose: &T_0_C {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}
+      # the belt's upstream half, looking straight down. Stated once: the plant places the
+      # camera there, c1 ({device_param: R1.pose}) and r1_1 ({device_param: pose}) read it.
+      pose: {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}
 
 agents:
   a1: &picker  # also the template `picker`, below
@@ -110,12 +115,12 @@ agents:
             type: pose
             symbol: "{}^{0}T_{P}"
             meaning: pose of the container in the global frame (centre of its inside bottom)
-            init: {xyz: [0.35, -0.15, 0.0], rpy: [0, 0, 0]}
+            init: {device_param: E1.container.pose}
           T_0_C:
             type: pose
             symbol: "{}^{0}T_{C}"
             meaning: pose of the camera in the global frame
-            init: *T_0_C
+            init: {device_param: R1.pose}
           T_EG_d:
             type: pose
             symbol: "{}^{E}_{G}T_d"
@@ -608,11 +613,11 @@ agents:
                       to the end of its reach, where its shoulder wound to the joint limit
                     in: {image: x_R.image}
                     params:
-                      width: 640
-                      height: 480
-                      fov_deg: 45
+                      width: {device_param: width}
+                      height: {device_param: height}
+                      fov_deg: {device_param: fov_deg}
                       principal_offset_px: [0.5, -0.5]
-                      T_0_C: *T_0_C
+                      T_0_C: {device_param: pose}
                       belt_height: 0.10
                       belt_direction: [1, 0, 0]
                       belt_centre: [-0.10, 0.40]

@@ -86,6 +86,9 @@ devices:
         home: [1.795, -0.4306, -0.0947, -2.542, -0.0461, 2.1127, -0.6235]
         base: identity
         inertia: shapes
+      # the reference's container (agent_a1.yaml)
+      container:
+        pose: {xyz: [0.35, -0.15, 0.0], rpy: [0, 0, 0]}
   R1:
     kind: real_receptor
     period_ms: 40
@@ -103,7 +106,7 @@ devices:
       fov_deg: 45
       # The camera's optical frame (x right, y down, z forward) in frame 0: 0.45 m above
       # the belt's upstream half, looking straight down.
-      pose: &T_0_C {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}
+      pose: {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}
 
 agents:
   a1:

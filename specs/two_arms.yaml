@@ -6,8 +6,10 @@
 # long (it starts where the one-arm cell's does and ends 0.50 m past E2; that one ends
 # 0.45 m past its arm), so that each arm stands to its part of the belt as the one-arm
 # cell's arm does to the whole: each agent works in its own frame 0, its arm's base frame,
-# and its memory and parameters (camera pose, container pose, the region it picks in) are
-# those of agent_a1.yaml. The world frame W is the plant's, a1's frame 0; a2's frame 0 is W
+# and its memory and parameters (the region it picks in) are those of agent_a1.yaml; the
+# camera's and the container's poses its c1 and r1_1 read are its own devices' parameters,
+# given in its frame 0 (the same for both arms, written once), which the plant puts in W
+# through the arm's base. The world frame W is the plant's, a1's frame 0; a2's frame 0 is W
 # moved 1.2 m along the belt (+x). a2's part of the belt (from its camera's view, 0.75 m in
 # W, on) lies 0.35 m past the farthest a1 follows a cube (0.40 m) and past a1's container,
 # so the arms cannot meet and a2 has the whole of its camera's view (with E2 at 0.9 m, a2
@@ -55,7 +57,7 @@ plant:
     belt: {pose: {xyz: [0.525, 0.40, 0.10]}, length: 2.35}
     arms:
       E1: {}
-      E2: {base: {xyz: [1.2, 0.0, 0.0]}, container: {pose: {xyz: [1.55, -0.15, 0.0]}}}
+      E2: {base: {xyz: [1.2, 0.0, 0.0]}}
     cameras: {R1: {}, R2: {}}
 
 devices:
@@ -72,7 +74,11 @@ devices:
             meaning: current motor shaft positions}
       w_c: {type: float, unit: m, meaning: measured gripper opening}
     params:
-      # agent_a1.yaml's arm; each arm's base pose is the plant's (plant.params.arms)
+      # agent_a1.yaml's arm and container; each arm's base pose is the plant's
+      # (plant.params.arms), and its container's pose is in its own frame 0 (its base
+      # frame), where its agent's c1 reads it ({device_param: E1.container.pose})
+      container: &container
+        pose: {xyz: [0.35, -0.15, 0.0], rpy: [0, 0, 0]}
       robot: &robot
         urdf: arm.urdf
         joints: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint, wrist_1_joint,
@@ -87,20 +93,23 @@ devices:
     meaning: the downstream arm with its gripper; its base 1.2 m down the belt
     inputs: *arm_inputs
     outputs: *arm_outputs
-    params: {robot: *robot}
+    params: {robot: *robot, container: *container}
   R1:
     kind: real_receptor
     period_ms: 40
     meaning: the camera above the upstream arm's part of the belt
     outputs: &image
       image: {type: image, shape: [480, 640, 3], meaning: the camera image}
-    params: {width: 640, height: 480, fov_deg: 45, pose: {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}}
+    # each camera's pose in its arm's frame 0 (`frame`; R1's, E1's, is the world's), where
+    # its agent's c1 and r1_1 read it ({device_param: R1.pose})
+    params: {width: 640, height: 480, fov_deg: 45,
+             pose: &camera_pose {xyz: [-0.25, 0.40, 0.55], rpy_deg: [180, 0, 90]}}
   R2:
     kind: real_receptor
     period_ms: 40
-    meaning: the camera above the downstream arm's part of the belt (its pose in W)
+    meaning: the camera above the downstream arm's part of the belt
     outputs: *image
-    params: {width: 640, height: 480, fov_deg: 45, pose: {xyz: [0.95, 0.40, 0.55], rpy_deg: [180, 0, 90]}}
+    params: {width: 640, height: 480, fov_deg: 45, pose: *camera_pose, frame: E2}
 
 agents:
   a1:

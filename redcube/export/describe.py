@@ -137,6 +137,12 @@ def _structure(system: ir.System, figures: _Figures) -> list[Block]:
         out.append(Paragraph((text("The real effectors and receptors, and what they take "
                                    "and give:"),)))
         out.append(device_table(system))
+        params = [d for d in system.devices.values() if d.params]
+        if params:
+            out.append(Paragraph((text("Their parameters (what the plant builds them from; "
+                                       "the design reads some of them):"),)))
+            out.append(Bullets(tuple((code(d.name), text(": "), *_params(d.params))
+                                     for d in params)))
     out.append(figures.figure("structure", "The structure of the system: agents, subsystems "
                               "with their memory and buffers, real effectors and receptors"))
     return out
@@ -296,19 +302,28 @@ def _block_item(block: ir.BlockUse) -> Inline:
     if wiring:
         line += [text("; reads "), code(", ".join(wiring))]
     if block.params:
-        line += [text("; parameters "), *_params(block.params)]
+        line += [text("; parameters "), *_params(block.params, block.device_params)]
     line.append(text("."))
     line += extension_note(block.extension)
     return tuple(line)
 
 
-def _params(params: Mapping[str, object]) -> Inline:
-    """`k = v, …` as one code span; an infinite number (a block's default) is ∞ in math."""
+def _params(params: Mapping[str, object], devices: Mapping[str, str] | None = None) -> Inline:
+    """`k = v, …` as one code span; an infinite number (a block's default) is ∞ in math; a
+    device's parameter (`devices`: name -> "E1's robot") by its name, not its value (the
+    description gives it once, at the device)."""
     out: list = []
     run = ""
     for k, v in params.items():
         sep = ", " if run else ""
-        if isinstance(v, float) and math_.isinf(v):
+        if devices and k in devices:
+            if run:
+                out.append(code(run))
+                run = ""
+            if out:
+                out.append(text(", "))
+            out += [code(k), text(f": {devices[k]} (device parameter)")]
+        elif isinstance(v, float) and math_.isinf(v):
             if out and not run:
                 out.append(text(", "))
             out += [code(f"{run}{sep}{k} = "), math("\\infty" if v > 0 else "-\\infty")]

@@ -56,6 +56,8 @@ def field_row(f: ir.Field, *, with_init: bool) -> tuple[Inline, ...]:
         init = value_text(f.init, f.vtype)
         if f.derived:
             init += f" (= {f.derived})"
+        if f.device_param:
+            init += f" ({f.device_param}, a device parameter)"
     return (symbol, (code(f.name),), _meaning(f), (text(type_text(f.vtype)),),
             (text(unit_text(f.vtype) or "—"),), (text(init),))
 

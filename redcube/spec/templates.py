@@ -174,7 +174,7 @@ _DEVICE_PARAM = {
     "properties": {
         "device_param": {
             "type": "string",
-            "pattern": r"^[^.\s]+(\.[^.\s]+)*$",
+            "pattern": r"^[^.]+(\.[^.]+)*$",
             "description": "NAME or NAME.KEY...: a parameter of the device the subsystem (or "
             "the device's channel) is connected to; DEVICE.NAME...: of a device of the "
             "subsystem's own agent (in an instance, the device it binds for the template's)",

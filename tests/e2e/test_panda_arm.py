@@ -42,7 +42,8 @@ def test_only_the_device_parameters_differ_from_the_reference() -> None:
     assert "instance_of: picker" in text and "patch:" not in text and "with:" not in text
     assert panda["devices"]["R1"]["params"] == reference["devices"]["R1"]["params"]
     robot, arm = panda["devices"]["E1"]["params"]["robot"], reference["devices"]["E1"]["params"]
-    assert set(panda["devices"]["E1"]["params"]) == set(arm) == {"robot"}
+    assert set(panda["devices"]["E1"]["params"]) == set(arm) == {"robot", "container"}
+    assert panda["devices"]["E1"]["params"]["container"] == arm["container"]
     assert len(robot["joints"]) == 7 and len(arm["robot"]["joints"]) == 6
 
 

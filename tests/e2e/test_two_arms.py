@@ -10,6 +10,8 @@ from typer.testing import CliRunner
 
 from redcube.cli.main import app
 from redcube.plant.config import CellConfig
+from redcube.plants.base import PlantRequest, spec_devices
+from redcube.plants.conveyor import cell_config
 from redcube.spec.load import load_spec
 from tests.conftest import SPECS
 
@@ -128,6 +130,32 @@ def _params(agent, behaviour: str, call: str) -> dict:
     )
 
 
+def _cell(system) -> CellConfig:
+    """The cell the plant builds for a spec: its parameters and its devices'."""
+    request = PlantRequest(params=system.plant.params, devices=spec_devices(system.devices))
+    return cell_config(request)
+
+
+def test_each_agent_reads_the_poses_of_its_own_devices_written_once() -> None:
+    """The camera's and the container's poses are written once (agent_a1.yaml's c1 reads
+    them from the devices, and two_arms.yaml gives each only once, an alias for the other
+    arm), and each agent's c1 reads those of its own devices, in its own frame 0."""
+    system = load_spec(TWO)
+    text = TWO.read_text()
+    assert text.count("[-0.25, 0.40, 0.55]") == 1 and text.count("[0.35, -0.15, 0.0]") == 1
+    assert "T_0_C" not in text and "T_0_P" not in text
+    for agent, arm, camera in (("a1", "E1", "R1"), ("a2", "E2", "R2")):
+        c1 = system.agents[agent].subsystems["c1"]
+        assert c1.memory["T_0_C"].device_param == f"{camera}'s pose"
+        assert c1.memory["T_0_P"].device_param == f"{arm}'s container.pose"
+        (measure,) = system.agents[agent].subsystems["r1_1"].behaviours["Measure"].transitions[
+            1
+        ].blocks
+        assert measure.device_params["T_0_C"] == f"{camera}'s pose"
+    params = system.devices["R2"].params
+    assert params["frame"] == "E2" and params["pose"] == system.devices["R1"].params["pose"]
+
+
 def test_each_arm_stands_to_its_part_of_the_belt_as_the_one_arm_cell_s_and_they_are_apart() -> None:
     """The layout: each arm's camera and container where agent_a1.yaml's are from its base,
     the belt from where the one-arm cell's starts to at least as far past E2 as that one's
@@ -136,18 +164,20 @@ def test_each_arm_stands_to_its_part_of_the_belt_as_the_one_arm_cell_s_and_they_
     meet (with E2 at 0.9 m and a2 taking cubes from 0.60 m, 0.20 m past it, they met 13
     times in five runs of dense.yaml)."""
     system = load_spec(TWO)
-    cfg = CellConfig.model_validate(system.plant.params)
-    one = CellConfig()
+    cfg = _cell(system)
+    one = _cell(load_spec(SPECS / "agent_a1.yaml"))
     layout = cfg.arm_layout()
     a1_box = layout["E1"][1]
     base = {name: np.asarray(arm.base.xyz) for name, (arm, _) in layout.items()}
     reference = load_spec(SPECS / "agent_a1.yaml").agents["a1"]
     camera_0 = reference.subsystems["c1"].memory["T_0_C"].init.translation
+    box_0 = reference.subsystems["c1"].memory["T_0_P"].init.translation
     for arm, camera in (("E1", "R1"), ("E2", "R2")):
-        pose = np.asarray(system.devices[camera].params["pose"]["xyz"], dtype=float)
+        pose = np.asarray(cfg.camera_layout()[camera].pose.xyz)
         assert pose - base[arm] == pytest.approx(camera_0)
         box = np.asarray(layout[arm][1].pose.xyz)
-        assert box - base[arm] == pytest.approx(np.asarray(one.container.pose.xyz))
+        assert box - base[arm] == pytest.approx(box_0)
+        assert box_0 == pytest.approx(np.asarray(one.container.pose.xyz))
     a2 = system.agents["a2"]
     assert _params(a2, "Pick", "yield_to_claim")["T_W_0"]["xyz"] == pytest.approx(base["E2"])
     start = lambda belt: belt.pose.xyz[0] - belt.length / 2  # noqa: E731

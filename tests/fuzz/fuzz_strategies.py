@@ -1109,6 +1109,47 @@ def op_peer(ch: Chooser, tree: Any) -> str | None:
     return f"peer {path} = {new[:80]!r} (was {old[:40]!r})"
 
 
+def op_device_param(ch: Chooser, tree: Any) -> str | None:
+    """A `{device_param: ...}` pointed at another agent's device, an unknown one, a device
+    without a parameter, a parameter no device has, odd texts; or one put where a device
+    parameter is not read, or into a memory field of a subsystem connected to no device."""
+    found = where(tree, lambda p: _last(p) == "device_param")
+    agents, _, devices = _names_in(tree)
+    device = pick(ch, devices) if devices else "E1"
+    if not found or ch.below(4) == 0:
+        spots = where(tree, lambda p: _last(p) in ("init", "params", "size", "pose", "model"))
+        if not spots:
+            return None
+        path = pick(ch, spots)
+        new_ref = {"device_param": f"{device}.{pick(ch, ['pose', 'robot', 'container.pose'])}"}
+        put(tree, path, new_ref)
+        return f"device_param put at {path}: {new_ref['device_param']!r}"
+    path = pick(ch, found)
+    old = get(tree, path)
+    text = old if isinstance(old, str) else "x"
+    head, _, rest = text.partition(".")
+    new = pick(
+        ch,
+        [
+            f"{device}.{rest or head}",  # another (or the own) device, qualified
+            f"{device}",  # a device alone
+            f"E9.{rest or head}",  # no such device
+            f"{device}.{head}x",  # no such parameter
+            f"{head}..{rest}",
+            f".{text}",
+            f"{text}.",
+            "",
+            ".".join([device] * pick(ch, [2, 3, 40])),
+            "${p}.pose",
+            "x" * 300,
+            f"{pick(ch, agents) if agents else 'a1'}.{device}.{rest or head}",
+            pick(ch, [[device, rest], 3, None, {"device_param": text}, True]),
+        ],
+    )
+    put(tree, path, new)
+    return f"device_param {path} = {str(new)[:80]!r} (was {str(old)[:40]!r})"
+
+
 def op_agents(ch: Chooser, tree: Any) -> str | None:
     """An agent duplicated (under a new name, a device's, a subsystem's, many times), its
     `instance_of` pointed at another or an unknown template, or both written at once."""
@@ -1542,8 +1583,10 @@ FEATURE_OPS: list[OpT] = [
     ("file", op_template_file, 6),
     ("fault", op_fault, 12),
     ("arms", op_arms, 8),
+    ("device_param", op_device_param, 8),
 ]
-"""The ops aimed at inter-agent buffers, templates and instances, faults, several arms."""
+"""The ops aimed at inter-agent buffers, templates and instances, faults, several arms,
+device parameters read by the design."""
 
 TREE_OPS: list[OpT] = [
     ("delete", op_delete, 10),

@@ -195,6 +195,7 @@ def test_the_aimed_ops_each_change_a_seed_of_their_feature() -> None:
         "file": SPEC_SEEDS["two_counters.yaml"],
         "fault": FAULTS_SEED,
         "arms": SPEC_SEEDS["two_arms.yaml"],
+        "device_param": SPEC_SEEDS["two_arms.yaml"],
     }
     assert set(seeds) == {name for name, _, _ in FEATURE_OPS}
     for name, op, _ in FEATURE_OPS:

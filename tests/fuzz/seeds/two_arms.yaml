@@ -1,5 +1,6 @@
 # A conveyor cell of two arms and two cameras (docs/plants.md), its world with faults: one
-# agent holds E1, another E2 (the cameras are declared, not read).
+# agent holds E1, another E2 (the cameras are declared, not read). Each arm's container is
+# its device's parameter, in its own frame; each agent's c reads its own arm's.
 redcube: 1
 name: two_arms
 description: Two arms and two cameras along one belt, each pair driven by an agent.
@@ -12,7 +13,6 @@ plant:
       E1: {}
       E2:
         base: {xyz: [0.9, 0.0, 0.0]}
-        container: {pose: {xyz: [1.25, -0.15, 0.0]}}
     cameras:
       R1: {}
       R2: {pose: {xyz: [0.65, 0.40, 0.55], rpy: [3.141592653589793, 0.0, 1.5707963267948966]}}
@@ -28,6 +28,7 @@ devices:
     outputs:
       m_c: {type: vector, size: 6, unit: rad}
       w_c: {type: float, unit: m}
+    params: {container: {pose: {xyz: [0.35, -0.15, 0.0]}}}
   E2: *arm
   R1: &camera
     kind: real_receptor
@@ -43,6 +44,8 @@ agents:
       c:
         kind: control
         period_ms: 100
+        memory:
+          box: {type: pose, init: {device_param: E1.container.pose}}
         outputs:
           y_e:
             to: e.x_c
@@ -75,6 +78,8 @@ agents:
       c:
         kind: control
         period_ms: 100
+        memory:
+          box: {type: pose, init: {device_param: E2.container.pose}}
         outputs:
           y_e:
             to: e.x_c
