@@ -46,6 +46,8 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 import pybullet as p
@@ -329,6 +331,21 @@ def _majority(drawn: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, n
     return rgb, depth
 
 
+Meshed = dict[tuple[int, int], tuple[list[Rect], tuple[Visual, ...]]]
+"""For each (body, link) drawn with a mesh: its windows, and its shapes as (body, link,
+shape index, colour) to show it again once hidden."""
+
+
+class Windows(list[Rect]):
+    """The windows `Foreground.windows` chose, and where each meshed link's pixels could be
+    when it chose them: `Foreground.draw` hides the links that reach no pixel of a window
+    while it draws that window (given a plain list of windows, it hides none)."""
+
+    def __init__(self, rects: list[Rect], meshed: Meshed) -> None:
+        super().__init__(rects)
+        self.meshed = meshed
+
+
 class Foreground:
     """Every body but the belt's slats, the container and the floor: where it is in the
     image (windows around its visual shapes' boxes) and what it looks like there."""
@@ -356,23 +373,20 @@ class Foreground:
         ]
         return [b for b in ids if b not in self.background]
 
-    def windows(self, bodies: list[int] | None = None) -> list[Rect]:
+    def windows(self, bodies: list[int] | None = None) -> Windows:
         """Windows of the image that hold every foreground pixel (of `bodies`, by default
-        all), few and small."""
+        all), few and small, with where each meshed link's pixels can be now."""
+        meshed: Meshed = {}
         rects: list[Rect] = []
         for body in self.bodies() if bodies is None else bodies:
-            rects += self.body_windows(body)
-        return merge_windows(rects)
+            rects += self.body_windows(body, meshed)
+        return Windows(merge_windows(rects), meshed)
 
-    def body_windows(self, body: int) -> list[Rect]:
-        """One window per visual shape of a body that is in view."""
+    def body_windows(self, body: int, meshed: Meshed | None = None) -> list[Rect]:
+        """One window per visual shape of a body that is in view; each link drawn with a
+        mesh's own windows go into `meshed` too."""
         c, m = self.client, self.m
-        data = tuple(p.getVisualShapeData(body, physicsClientId=c))
-        cached = self._shapes.get(body)
-        if cached is None or cached[0] != data:  # new, changed, or a reused body id
-            cached = (data, _Shapes.of(c, body, data))
-            self._shapes[body] = cached
-        shapes = cached[1]
+        shapes = self._shapes_of(body)
         if shapes.whole:
             return [(0, 0, m.width, m.height)]
         if not len(shapes.link_of):
@@ -380,7 +394,26 @@ class Foreground:
         rot, pos = _link_frames(c, body, shapes)
         world = np.einsum("sij,skj->ski", rot, shapes.corners) + pos[:, None, :]
         eye = m.to_eye(world)
-        return m.box_rects(eye.min(axis=1), eye.max(axis=1), WINDOW_MARGIN_PX)
+        lo, hi = eye.min(axis=1), eye.max(axis=1)
+        if not shapes.meshed:
+            return m.box_rects(lo, hi, WINDOW_MARGIN_PX)
+        rects: list[Rect] = []
+        for link, restore in shapes.meshed:
+            of_link = shapes.links.index(link) == shapes.link_of
+            link_rects = m.box_rects(lo[of_link], hi[of_link], WINDOW_MARGIN_PX)
+            if meshed is not None:
+                meshed[(body, link)] = (link_rects, restore)
+            rects += link_rects
+        rest = ~np.isin(shapes.link_of, [shapes.links.index(link) for link, _ in shapes.meshed])
+        return rects + m.box_rects(lo[rest], hi[rest], WINDOW_MARGIN_PX)
+
+    def _shapes_of(self, body: int) -> _Shapes:
+        data = tuple(p.getVisualShapeData(body, physicsClientId=self.client))
+        cached = self._shapes.get(body)
+        if cached is None or cached[0] != data:  # new, changed, or a reused body id
+            cached = (data, _Shapes.of(self.client, body, data))
+            self._shapes[body] = cached
+        return cached[1]
 
     def draw(
         self, windows: list[Rect], also_hidden: Sequence[Visual] = ()
@@ -392,24 +425,52 @@ class Foreground:
         if not windows:
             return out
         shown = [*self.hidden(), *also_hidden]
-        for body, link in {(body, link) for body, link, _, _ in shown}:
-            p.changeVisualShape(body, link, rgbaColor=(1.0, 1.0, 1.0, 0.0), physicsClientId=c)
+        meshed = windows.meshed if isinstance(windows, Windows) else {}
+        _hide(c, shown)
         try:
             for rect in windows:
-                u0, v0, u1, v1 = rect
-                rgb, depth = render_rgbd(c, u1 - u0, v1 - v0, m.view, m.window(rect))
+                # A meshed link none of whose shapes can reach the window is hidden while the
+                # window is drawn: the renderer transforms every triangle of every shape it
+                # draws, wherever it lands (~100 000 for the Panda's links), and one that
+                # reaches no pixel of the window changes none.
+                away = [
+                    visual
+                    for link_rects, restore in meshed.values()
+                    if not any(_overlap(rect, r) for r in link_rects)
+                    for visual in restore
+                ]
+                _hide(c, away)
+                try:
+                    u0, v0, u1, v1 = rect
+                    rgb, depth = render_rgbd(c, u1 - u0, v1 - v0, m.view, m.window(rect))
+                finally:
+                    _show(c, away)
                 out.append((rect, rgb, depth))
         finally:
-            for body, link, shape, rgba in shown:
-                p.changeVisualShape(body, link, shapeIndex=shape, rgbaColor=rgba, physicsClientId=c)
+            _show(c, shown)
         return out
+
+
+def _hide(client: int, visuals: Sequence[Visual]) -> None:
+    for body, link in {(body, link) for body, link, _, _ in visuals}:
+        p.changeVisualShape(body, link, rgbaColor=(1.0, 1.0, 1.0, 0.0), physicsClientId=client)
+
+
+def _show(client: int, visuals: Sequence[Visual]) -> None:
+    for body, link, shape, rgba in visuals:
+        p.changeVisualShape(body, link, shapeIndex=shape, rgbaColor=rgba, physicsClientId=client)
+
+
+def _overlap(a: Rect, b: Rect) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
 @dataclass(frozen=True)
 class _Shapes:
     """A body's visible visual shapes as boxes: for shape s, its 8 corners in its link's
     frame (`corners[s]`) and its link (`links[link_of[s]]`); `whole` when a shape's extent
-    is unknown here (a mesh, a plane), and any window could hold it."""
+    is unknown here (a plane, a mesh in a format other than OBJ and STL), and any window
+    could hold it."""
 
     whole: bool
     links: tuple[int, ...]
@@ -417,11 +478,22 @@ class _Shapes:
     corners: np.ndarray
     base_offset: tuple[tuple[float, ...], tuple[float, ...]] | None
     """The base's URDF frame in its inertial frame (what PyBullet reports the base pose of)."""
+    meshed: tuple[tuple[int, tuple[Visual, ...]], ...] = ()
+    """The links with a mesh among their visible shapes, each with all its shapes as
+    (body, link, shape index, colour)."""
 
     @staticmethod
     def of(client: int, body: int, data: tuple) -> _Shapes:
         links: list[int] = []
         link_of, corners = [], []
+        in_link: dict[int, list[Visual]] = {}
+        meshed: list[int] = []
+        for shape in data:
+            in_link.setdefault(shape[1], []).append(
+                (body, shape[1], len(in_link.get(shape[1], [])), tuple(shape[7]))
+            )
+            if shape[2] == p.GEOM_MESH and shape[7][3] != 0.0 and shape[1] not in meshed:
+                meshed.append(shape[1])
         unit = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
         for shape in data:
             link, kind, dims, pos, orn, rgba = (
@@ -434,14 +506,15 @@ class _Shapes:
             )
             if rgba[3] == 0.0:
                 continue  # the renderer skips invisible shapes
-            half = _half_extents(kind, dims)
-            if half is None:
+            box = _extent(kind, dims, shape[4])
+            if box is None:
                 return _Shapes(True, (), np.zeros(0, int), np.zeros((0, 8, 3)), None)
+            centre, half = box
             rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
             if link not in links:
                 links.append(link)
             link_of.append(links.index(link))
-            corners.append((unit * half) @ rot.T + np.array(pos))
+            corners.append((unit * half + centre) @ rot.T + np.array(pos))
         base_offset = None
         if -1 in links:
             local_pos, local_orn = p.getDynamicsInfo(body, -1, physicsClientId=client)[3:5]
@@ -452,7 +525,68 @@ class _Shapes:
             np.array(link_of, dtype=int),
             np.array(corners).reshape(-1, 8, 3),
             base_offset,
+            tuple((link, tuple(in_link[link])) for link in meshed),
         )
+
+
+def _extent(
+    kind: int, dims: tuple[float, ...], mesh_file: bytes | str
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Centre and half extents of a box around a visual shape in its own frame (a little
+    more), or None for shapes whose extent is not known here: a primitive's from its
+    dimensions, a mesh's from its file's vertices (OBJ or STL) times its scale."""
+    if kind != p.GEOM_MESH:
+        half = _half_extents(kind, dims)
+        return None if half is None else (np.zeros(3), half)
+    name = mesh_file.decode(errors="replace") if isinstance(mesh_file, bytes) else mesh_file
+    bounds = mesh_bounds(name)
+    if bounds is None:
+        return None
+    scale = np.array(dims[:3], dtype=float)
+    ends = np.stack([bounds[0] * scale, bounds[1] * scale])
+    lo, hi = ends.min(axis=0), ends.max(axis=0)
+    return (lo + hi) / 2, (hi - lo) / 2 * 1.01 + 1e-4
+
+
+@lru_cache(maxsize=256)
+def mesh_bounds(path: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """The smallest and largest vertex coordinates of a mesh file (the renderer draws a
+    mesh's own triangles, so they bound every pixel it covers): Wavefront OBJ (its `v`
+    lines) or STL (binary or ASCII); None for another format or a file that cannot be
+    read."""
+    try:
+        data = Path(path).read_bytes()
+    except OSError:
+        return None
+    suffix = Path(path).suffix.lower()
+    vertices: np.ndarray | None = None
+    if suffix == ".obj":
+        rows = [line.split()[1:4] for line in data.splitlines() if line.startswith(b"v ")]
+        vertices = _floats(rows)
+    elif suffix == ".stl":
+        vertices = _stl_vertices(data)
+    if vertices is None or not len(vertices) or not np.isfinite(vertices).all():
+        return None
+    return vertices.min(axis=0), vertices.max(axis=0)
+
+
+def _floats(rows: list[list[bytes]]) -> np.ndarray | None:
+    try:
+        return np.array([[float(x) for x in row] for row in rows if len(row) == 3])
+    except ValueError:
+        return None
+
+
+def _stl_vertices(data: bytes) -> np.ndarray | None:
+    """An STL file's vertices: binary (80-byte header, a count, 50 bytes a triangle) when
+    its size says so, else ASCII (`vertex x y z` lines)."""
+    if len(data) >= 84:
+        count = int.from_bytes(data[80:84], "little")
+        if len(data) == 84 + 50 * count:
+            records = np.frombuffer(data, dtype=np.uint8, offset=84).reshape(count, 50)
+            return records[:, 12:48].copy().view("<f4").reshape(-1, 3).astype(float)
+    rows = [line.split()[1:4] for line in data.splitlines() if line.strip().startswith(b"vertex")]
+    return _floats(rows)
 
 
 def _half_extents(kind: int, dims: tuple[float, ...]) -> np.ndarray | None:

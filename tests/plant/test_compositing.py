@@ -354,3 +354,77 @@ def test_with_a_gui_window_frames_are_whole_and_the_drawn_slats_follow_every_ste
         belt.advance(0.001)
         drawn = [belt.along(centre) for centre, _ in belt.drawn_slats()]
         assert np.allclose(drawn, np.sort(belt.slat_offsets()), atol=1e-9)
+
+
+PANDA = {
+    "urdf_path": "pybullet_data:franka_panda/panda.urdf",
+    "joint_names": tuple(f"panda_joint{i}" for i in range(1, 8)),
+    "finger_joint_names": ("panda_finger_joint1", "panda_finger_joint2"),
+    "tcp_frame": "panda_grasptarget",
+    "gear_ratios": (100.0,) * 7,
+    "home_q": (1.795, -0.4306, -0.0947, -2.542, -0.0461, 2.1127, -0.6235),
+    "inertia": "shapes",
+}
+"""pybullet_data's Franka Panda, whose links are drawn as meshes (Wavefront OBJ files)."""
+
+
+def test_an_arm_drawn_with_meshes_is_windowed_and_its_windows_hold_every_pixel(make_cell):
+    """A mesh's windows come from its file's vertices: random poses of the Panda, every
+    pixel its links cover lies in a window; the frames are the full render's."""
+    from redcube.plant.config import ArmConfig
+
+    cell = make_cell(
+        Scenario.model_validate({"duration_s": 0.001}),
+        CellConfig(arm=ArmConfig(**PANDA)),
+    )
+    compositor = cell.camera._compositor
+    foreground, m = compositor.foreground, compositor.m
+    assert not foreground._shapes_of(cell.arm.body).whole
+    at_home = sum((u1 - u0) * (v1 - v0) for u0, v0, u1, v1 in foreground.windows())
+    assert at_home < 0.05 * m.width * m.height  # the arm at home, beside the view: little drawn
+    rng = np.random.default_rng(11)
+    home = np.array(PANDA["home_q"])
+    seen = 0
+    for trial in range(24):
+        q = home + rng.normal(0.0, 0.8, 7)
+        if trial % 3:  # the gripper somewhere over the belt in the camera's view
+            target = rng.uniform((-0.55, 0.30, 0.14), (-0.10, 0.50, 0.45))
+            q = p.calculateInverseKinematics(
+                cell.arm.body, cell.arm.tcp_link, target.tolist(), physicsClientId=cell.client
+            )[:7]
+        for joint, angle in zip(cell.arm.joints, q, strict=True):
+            p.resetJointState(cell.arm.body, joint, float(angle), physicsClientId=cell.client)
+        ((_, _, depth),) = foreground.draw([(0, 0, m.width, m.height)])
+        drawn = depth < 1.0
+        covered = np.zeros_like(drawn)
+        windows = foreground.windows()
+        for u0, v0, u1, v1 in windows:
+            covered[v0:v1, u0:u1] = True
+        assert not np.any(drawn & ~covered), trial
+        seen += bool(drawn.any())
+        frame = cell.camera.frame()
+        differing = np.count_nonzero(np.any(frame != cell.camera.full_frame(), axis=2))
+        assert differing <= MAX_DIFFERING_PIXELS, trial
+    assert seen >= 8  # the arm in view in a third of the poses at least
+
+
+def test_mesh_bounds_read_obj_and_both_kinds_of_stl(tmp_path) -> None:
+    from redcube.plant.compositing import mesh_bounds
+
+    obj = tmp_path / "a.obj"
+    obj.write_text("# a mesh\nv 0 0 0\nv 1 -2 0.5\nvn 0 0 1\nvt 0 0\nv -1 0 3\nf 1 2 3\n")
+    assert [b.tolist() for b in mesh_bounds(str(obj))] == [[-1, -2, 0], [1, 0, 3]]
+    ascii_stl = tmp_path / "a.stl"
+    ascii_stl.write_text(
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 2 0 0\n"
+        "vertex 0 -3 1\nendloop\nendfacet\nendsolid t\n"
+    )
+    assert [b.tolist() for b in mesh_bounds(str(ascii_stl))] == [[0, -3, 0], [2, 0, 1]]
+    triangle = np.array([[0, 0, 1], [0, 0, 0], [4, 0, 0], [0, 5, -1]], "<f4").tobytes()
+    binary = tmp_path / "b.stl"
+    binary.write_bytes(b"\0" * 80 + (1).to_bytes(4, "little") + triangle + b"\0\0")
+    assert [b.tolist() for b in mesh_bounds(str(binary))] == [[0, 0, -1], [4, 5, 0]]
+    dae = tmp_path / "c.dae"
+    dae.write_text("<COLLADA/>")
+    assert mesh_bounds(str(dae)) is None  # unknown: the shape is drawn in any window
+    assert mesh_bounds(str(tmp_path / "missing.obj")) is None
