@@ -240,6 +240,18 @@ agents:
             meaning: "the measured opening one step ago"
             init: 0.08
             extension: "a grasp holds when the closing fingers stall"
+          T_0E_prev:
+            type: pose
+            symbol: "{}^{0}_{E}T_c^{prev}"
+            meaning: "the gripper's reported pose one control step ago (kept in Place)"
+            init: identity
+            extension: "the release waits until the arm is still at the release pose"
+          n_released:
+            type: int
+            symbol: "n_P"
+            meaning: "cubes released into the container so far"
+            init: 0
+            extension: "each cube is released over the next spot of the container"
         inputs:
           x_r:
             from: r1_1.y_c
@@ -393,17 +405,33 @@ agents:
                   - call: redcube.agents.a1.grasp:predict_gripper
                     label: gripper pose now
                     in: {X_0E: x_e.T_0E_c}
+                  - call: redcube.agents.a1.grasp:release_spot
+                    label: where to release this cube
+                    extension: >-
+                      released over one point, the cubes stood on each other in a tower that rose
+                      above the walls, and a cube at rest on it is not in the container; the spots
+                      are a 4 × 4 grid 7 cm apart (a 60 mm cube between walls 0.30 m apart), so two
+                      layers hold 32 cubes
+                    in: {X_0P: T_0_P, n: n_released}
+                    params: {spots: [[-0.105, -0.105], [0.035, -0.105], [-0.035, 0.035], [0.105, 0.035],
+                                     [-0.035, -0.105], [0.105, -0.105], [-0.105, 0.035], [0.035, 0.035],
+                                     [-0.105, -0.035], [0.035, -0.035], [-0.035, 0.105], [0.105, 0.105],
+                                     [-0.035, -0.035], [0.105, -0.035], [-0.105, 0.105], [0.035, 0.105]]}
                   - call: redcube.agents.a1.control:container_in_gripper
                     label: container in the gripper frame
-                    in: {X_0E: X_0E_hat, X_0P: T_0_P}
+                    in: {X_0E: X_0E_hat, X_0P: X_0P_n}
                   - call: redcube.agents.a1.control:pose_error
                     label: error
                     in: {X_current: X_EP, X_desired: T_EP_d}
-                  - call: redcube.agents.a1.tracking:lift_first
-                    label: lift first
-                    extension: the cube is lifted clear of the belt before it travels sideways
+                  - call: redcube.agents.a1.grasp:carry_over
+                    label: lift first, lower over the container
+                    extension: >-
+                      the cube is lifted clear of the belt before it travels sideways, and lowered
+                      onto the release pose only over the container, on a way that changes
+                      smoothly with the gripper's pose; a rise-first rule that switched on and off
+                      as the gripper crossed a height made it bob over the container
                     in: {X_0E: X_0E_hat}
-                    params: {safe_z: 0.30, near_m: 0.05}
+                    params: {safe_z: 0.30, low_z: 0.20, slope: 1.0}
                   - call: redcube.agents.a1.tracking:around_the_base
                     label: round the base
                     extension: long moves go round the base, away from the singular axis
@@ -411,23 +439,34 @@ agents:
                     params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
                   - call: redcube.agents.a1.control:regulator
                     label: regulator R
-                    extension: the seed leaves R open; it limits the tip to 1 cm per step and returns the identity within a tolerance
+                    extension: >-
+                      the seed leaves R open; it limits the tip to 1 cm per step, slows it to stop
+                      at the target braking at 4 m/s² (the arm lags its command, and came down on
+                      the release pose at full speed and overshot it by 6 cm), and returns the
+                      identity within a tolerance
                     in: {error: routed}
-                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002, tolerance_rad: 0.035, gain: 0.7}
+                    params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002, tolerance_rad: 0.035, gain: 0.7,
+                             brake_mps2: 4.0, period_s: 0.01}
                   - call: redcube.agents.a1.grasp:release
                     label: gripper
-                    in: {direct: direct_next}
+                    extension: >-
+                      opens only once the arm itself (its reported pose, not the prediction) is
+                      still at the release pose: opened as the predicted pose passed it, the
+                      fingers let go of a cube the arm swung through at 1.3 m/s, and threw it
+                    in: {X_0E: x_e.T_0E_c, X_0E_prev: T_0E_prev, X_0P: X_0P_n, X_EP_d: T_EP_d}
+                    params: {tolerance_m: 0.005, tolerance_rad: 0.05, still_mps: 0.05, period_s: 0.01}
                 set: {T_E_dpc: motion, n_d: n_d, w_e: w_e}
               - target: memory
                 blocks:
                   - call: redcube.agents.a1.grasp:place_status
                     label: status
-                    in: {releasing: releasing_next, w_c: x_e.w_c}
+                    in: {releasing: releasing_next, w_c: x_e.w_c, n: n_released}
                     params: {open_m: 0.004, empty_m: 0.002}
                   - call: redcube.agents.a1.grasp:remember
                     label: command in flight
                 set: {STATUS: STATUS, w_p: w_e, releasing: releasing_next, u_prev: u, w_c_prev: x_e.w_c,
-                      track_n: {value: 0}, closing: {value: false}}
+                      track_n: {value: 0}, closing: {value: false}, T_0E_prev: x_e.T_0E_c,
+                      n_released: n_next}
 
       e1_1:
         kind: virtual_effector

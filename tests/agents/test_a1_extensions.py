@@ -200,13 +200,11 @@ def test_grip_latches_and_status_waits_for_the_fingers_to_stall_on_the_cube():
     assert gone["give_up"]
 
 
-def test_release_latches_and_status_waits_for_open_fingers_or_sees_a_slip():
-    assert grasp.release(True, False, False, 0.04, 0.08) == {"w_e": 0.04, "releasing_next": False}
-    assert grasp.release(True, True, False, 0.04, 0.08) == {"w_e": 0.08, "releasing_next": True}
+def test_place_status_waits_for_open_fingers_or_sees_a_slip():
     assert grasp.place_status(True, 0.06, 0.04, 0.08)["STATUS"] == "BUSY"
     assert grasp.place_status(True, 0.078, 0.04, 0.08)["STATUS"] == "FREE"
-    assert grasp.place_status(False, 0.05, 0.04, 0.08) == {"STATUS": "BUSY", "slipped": False}
-    assert grasp.place_status(False, 0.0405, 0.04, 0.08) == {"STATUS": "FREE", "slipped": True}
+    assert grasp.place_status(False, 0.05, 0.04, 0.08)["STATUS"] == "BUSY"
+    assert grasp.place_status(False, 0.0405, 0.04, 0.08)["slipped"]
 
 
 def test_predict_gripper_adds_the_command_in_flight():

@@ -7,6 +7,8 @@ the virtual effector is to make: the gripper goes from `X_0E` to `X_0E * motion`
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -58,7 +60,15 @@ def pose_error(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE3]:
 @transition_block(
     reads={"error": "pose"},
     writes={"motion": "pose", "arrived": "bool"},
-    params=("max_step_m", "max_step_rad", "tolerance_m", "tolerance_rad", "gain"),
+    params=(
+        "max_step_m",
+        "max_step_rad",
+        "tolerance_m",
+        "tolerance_rad",
+        "gain",
+        "brake_mps2",
+        "period_s",
+    ),
     latex=r"{}^{E}T_{d',c} = R\left({}^{E}T_{d,c}\right)",
 )
 def regulator(
@@ -68,13 +78,17 @@ def regulator(
     tolerance_m: float = 0.001,
     tolerance_rad: float = 0.0175,
     gain: float = 1.0,
+    brake_mps2: float = math.inf,
+    period_s: float = 0.01,
 ) -> dict[str, object]:
     """The regulator R: the share of the error allowed in one control step.
 
     It takes `gain` of the error, limited separately in translation and rotation (the tip
-    may move `max_step_m` per step: 1 cm in 10 ms is the seed's 1 m/s). Within both
-    tolerances the result is exactly the identity, which is what the seed's "the motion is
-    zero" tests; `arrived` says so.
+    may move `max_step_m` per step: 1 cm in 10 ms is the seed's 1 m/s) and, with
+    `brake_mps2`, to the speed from which the tip stops at the target braking at that rate
+    (√(2·a·d) per `period_s`): an arm that lags its command overshoots a target it comes
+    to at full speed. Within both tolerances the result is exactly the identity, which is
+    what the seed's "the motion is zero" tests; `arrived` says so.
     """
     p = error.translation * gain
     rot_vec = pin.log3(error.rotation) * gain
@@ -84,6 +98,9 @@ def regulator(
     ):
         return {"motion": pin.SE3.Identity(), "arrived": True}
     dist, angle = float(np.linalg.norm(p)), float(np.linalg.norm(rot_vec))
+    if math.isfinite(brake_mps2):
+        to_go = float(np.linalg.norm(error.translation))
+        max_step_m = min(max_step_m, math.sqrt(2.0 * brake_mps2 * to_go) * period_s)
     p_step = p * min(1.0, max_step_m / dist) if dist > 0 else p.copy()
     r_step = pin.exp3(rot_vec * min(1.0, max_step_rad / angle)) if angle > 0 else np.eye(3)
     return {"motion": pin.SE3(r_step, p_step), "arrived": False}

@@ -1,0 +1,140 @@
+"""Place's way to the container, its braking approach and its release (the reference c1)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from redcube.agents.a1 import control, grasp
+
+DOWN = pin.rpy.rpyToMatrix(math.pi, 0, 0)  # gripper pointing down
+X_0P = pin.SE3(np.eye(3), np.array([0.35, -0.15, 0.0]))  # the container's inside bottom
+X_EP_d = pin.SE3(pin.rpy.rpyToMatrix(math.pi, 0, 0), np.array([0.0, 0.0, 0.25]))
+RELEASE = X_0P * X_EP_d.inverse()  # the release pose in frame 0
+
+
+def at(x: float, y: float, z: float) -> pin.SE3:
+    return pin.SE3(DOWN, np.array([x, y, z]))
+
+
+def carry(X_0E: pin.SE3, **params) -> tuple[np.ndarray, bool]:
+    out = grasp.carry_over(X_0E.actInv(RELEASE), X_0E, **params)
+    return (X_0E * out["target"]).translation, out["direct"]
+
+
+def test_the_release_pose_is_where_the_container_and_the_desired_pose_put_it():
+    np.testing.assert_allclose(RELEASE.translation, [0.35, -0.15, 0.25], atol=1e-12)
+
+
+def test_a_cube_low_over_the_belt_is_lifted_straight_up_first():
+    target, direct = carry(at(-0.30, 0.40, 0.13))
+    np.testing.assert_allclose(target, [-0.30, 0.40, 0.30], atol=1e-12)
+    assert not direct
+
+
+def test_at_the_way_s_height_it_travels_at_safe_z_towards_the_container():
+    target, direct = carry(at(-0.30, 0.40, 0.295))
+    np.testing.assert_allclose(target, [0.35, -0.15, 0.30], atol=1e-12)
+    assert direct
+
+
+def test_over_the_container_the_way_comes_down_in_a_funnel_onto_the_release_pose():
+    target, _ = carry(at(0.37, -0.15, 0.30))  # 2 cm off horizontally
+    np.testing.assert_allclose(target, [0.35, -0.15, 0.27], atol=1e-12)
+    target, direct = carry(at(0.35, -0.15, 0.26))
+    np.testing.assert_allclose(target, [0.35, -0.15, 0.25], atol=1e-12)
+    assert direct
+
+
+def test_the_target_changes_smoothly_with_the_gripper_s_height_and_position():
+    """No switch: a gripper sagging or overshooting by a millimetre moves the target by
+    about as much, never to a via point straight above it (which made it bob)."""
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        p = np.array([rng.uniform(-0.4, 0.5), rng.uniform(-0.3, 0.6), rng.uniform(0.12, 0.34)])
+        dp = rng.normal(size=3)
+        dp *= 0.001 / np.linalg.norm(dp)
+        a, _ = carry(at(*p))
+        b, _ = carry(at(*(p + dp)))
+        # The share f of the way sideways grows by 1 per 9 cm of height (per 4 cm right over
+        # the release pose): a 1 mm step moves the target by about 1 mm, plus 1/90 of the
+        # horizontal distance s still to go, plus at most 1.25 mm near the funnel's foot.
+        s = float(np.linalg.norm(RELEASE.translation[:2] - p[:2]))
+        assert np.linalg.norm(a - b) <= 0.0035 + 0.012 * s
+
+
+def test_the_old_rise_first_rule_switched_at_the_boundary_where_the_new_way_does_not():
+    from redcube.agents.a1 import tracking
+
+    above, below = at(0.20, -0.10, 0.2905), at(0.20, -0.10, 0.2895)
+    old = [
+        (X * tracking.lift_first(X.actInv(RELEASE), X, safe_z=0.30)["target"]).translation
+        for X in (above, below)
+    ]
+    assert np.linalg.norm(old[0] - old[1]) > 0.1  # the release pose, then straight up
+    new = [carry(X)[0] for X in (above, below)]
+    assert np.linalg.norm(new[0] - new[1]) < 0.002
+
+
+def test_the_regulator_brakes_to_stop_at_the_target():
+    far = pin.SE3(np.eye(3), np.array([0.5, 0.0, 0.0]))
+    free = control.regulator(far, max_step_m=0.01, gain=0.7)
+    braked = control.regulator(far, max_step_m=0.01, gain=0.7, brake_mps2=4.0, period_s=0.01)
+    assert np.linalg.norm(free["motion"].translation) == pytest.approx(0.01)
+    assert np.linalg.norm(braked["motion"].translation) == pytest.approx(0.01)
+    near = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.02]))
+    step = control.regulator(near, max_step_m=0.01, gain=0.7, brake_mps2=4.0, period_s=0.01)
+    # sqrt(2 * 4 * 0.02) = 0.4 m/s: 4 mm in 10 ms, where gain alone gives 1 cm (capped)
+    np.testing.assert_allclose(step["motion"].translation, [0.0, 0.0, 0.004], atol=1e-12)
+    assert not step["arrived"]
+    inside = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.0015]))
+    done = control.regulator(inside, tolerance_m=0.002, tolerance_rad=0.035, brake_mps2=4.0)
+    assert done["arrived"] and control.is_zero_motion(done["motion"])
+
+
+def release(X_0E: pin.SE3, X_0E_prev: pin.SE3, releasing: bool = False) -> dict:
+    return grasp.release(X_0E, X_0E_prev, X_0P, X_EP_d, releasing, 0.04, 0.08)
+
+
+def test_the_fingers_open_only_when_the_arm_is_still_at_the_release_pose():
+    still = release(at(0.351, -0.150, 0.252), at(0.351, -0.150, 0.2522))
+    assert still == {"w_e": 0.08, "releasing_next": True}
+    # passing through the release pose at 1.3 m/s (13 mm in the step): the cube is kept
+    swinging = release(at(0.350, -0.150, 0.250), at(0.350, -0.150, 0.263))
+    assert swinging == {"w_e": 0.04, "releasing_next": False}
+    # still, but 1 cm off it (or tilted): kept
+    assert not release(at(0.36, -0.15, 0.25), at(0.36, -0.15, 0.25))["releasing_next"]
+    tilted = pin.SE3(pin.rpy.rpyToMatrix(math.pi - 0.1, 0, 0), np.array([0.35, -0.15, 0.25]))
+    assert not release(tilted, tilted)["releasing_next"]
+
+
+def test_the_release_latches_whatever_the_arm_does_next():
+    away = release(at(0.30, -0.10, 0.30), at(0.29, -0.10, 0.30), releasing=True)
+    assert away == {"w_e": 0.08, "releasing_next": True}
+
+
+def test_a_cube_counts_as_released_once_the_fingers_are_open_not_before_nor_on_a_slip():
+    opening = grasp.place_status(True, 0.06, 0.04, 0.08, n=3)
+    assert opening == {"STATUS": "BUSY", "slipped": False, "n_next": 3}  # same spot still
+    opened = grasp.place_status(True, 0.078, 0.04, 0.08, n=3)
+    assert opened == {"STATUS": "FREE", "slipped": False, "n_next": 4}
+    slip = grasp.place_status(False, 0.0405, 0.04, 0.08, n=3)
+    assert slip == {"STATUS": "FREE", "slipped": True, "n_next": 3}
+
+
+def test_each_cube_is_released_over_the_next_spot_then_the_first_again():
+    spots = ((-0.1, -0.1), (0.1, 0.0), (0.0, 0.1))
+    where = [grasp.release_spot(X_0P, n, spots=spots)["X_0P_n"].translation for n in range(4)]
+    np.testing.assert_allclose(where[0], [0.25, -0.25, 0.0], atol=1e-12)
+    np.testing.assert_allclose(where[1], [0.45, -0.15, 0.0], atol=1e-12)
+    np.testing.assert_allclose(where[2], [0.35, -0.05, 0.0], atol=1e-12)
+    np.testing.assert_allclose(where[3], where[0], atol=1e-12)
+    turned = pin.SE3(pin.rpy.rpyToMatrix(0, 0, math.pi / 2), np.array([0.35, -0.15, 0.0]))
+    np.testing.assert_allclose(  # the spots are in the container's own frame
+        grasp.release_spot(turned, 1, spots=spots)["X_0P_n"].translation,
+        [0.35, -0.05, 0.0],
+        atol=1e-12,
+    )
