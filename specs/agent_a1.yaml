@@ -556,12 +556,19 @@ agents:
                     in: {motion: x_c.T_E_dpc, n_d: x_c.n_d, theta_p: theta_s}
                     params: {robot: {device_param: robot}, iterations: 2, one_step_error: 0.005,
                              damping: 1.0e-9}
+                  - call: redcube.agents.a1.effector:within_speed_limits
+                    label: within the joints' speed limits
+                    extension: >-
+                      a joint commanded faster than it can turn falls behind, more than the one
+                      control step c1 predicts: a Panda (2.175 rad/s) swung about its target
+                    params: {robot: {device_param: robot}, period_s: 0.001, speed_share: 0.8}
                   - call: redcube.agents.a1.effector:joints_to_motors
                     label: joint to motor conversion
+                    in: {theta_d: theta_l}
                     params: {robot: {device_param: robot}}
                 set: {m_dp: m_dp, w_e: x_c.w_e}
               - target: memory
-                set: {theta_p: theta_d, w_p: x_c.w_e}
+                set: {theta_p: theta_l, w_p: x_c.w_e}
               - target: y_c
                 when: steps >= x_c.n_d
                 blocks:

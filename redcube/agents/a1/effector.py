@@ -118,6 +118,41 @@ def inverse_kinematics_step(
 
 @transition_block(
     reads={"theta_d": "vector[robot.joints]", "theta_p": "vector[robot.joints]"},
+    writes={"theta_l": "vector[robot.joints]"},
+    params=("robot", "period_s", "speed_share"),
+    latex=r"\Theta_l = \Theta_p + \min\left(1,\ \min_i \frac{\sigma\,\dot\theta_{i,max}\,"
+    r"\Delta t}{|\Theta_{d,i} - \Theta_{p,i}|}\right)(\Theta_d - \Theta_p)",
+)
+def within_speed_limits(
+    theta_d: np.ndarray,
+    theta_p: np.ndarray,
+    robot: Mapping[str, Any],
+    period_s: float = 0.001,
+    speed_share: float = 0.8,
+) -> dict[str, np.ndarray]:
+    """The step's joint positions, slowed down where a joint would go faster than
+    `speed_share` of its speed limit (the URDF's, the robot description's own): every joint's
+    change from Θ_p scaled by one factor, so the step keeps its direction in joint space.
+
+    The real effector integrates the increments into its set-point, and its servos follow
+    the set-point no faster than the joints' speed limits. A command faster than that piles
+    up in the set-point, the arm falls more than one control step behind it, and c1, which
+    predicts the arm one step behind its command, overshoots and swings about its target
+    (a Panda, whose shoulder turns at 2.175 rad/s, swung ±5 cm at 1 m/s). What this step
+    cannot make is not made: c1 asks again from where the arm is.
+    """
+    arm = arm_model(robot)
+    dq = np.asarray(theta_d, dtype=float) - np.asarray(theta_p, dtype=float)
+    limit = speed_share * arm.model.velocityLimit * period_s
+    big = np.abs(dq) > limit
+    if not big.any():
+        return {"theta_l": theta_d}
+    scale = float(np.min(limit[big] / np.abs(dq[big])))
+    return {"theta_l": np.asarray(theta_p, dtype=float) + scale * dq}
+
+
+@transition_block(
+    reads={"theta_d": "vector[robot.joints]", "theta_p": "vector[robot.joints]"},
     writes={"m_dp": "vector[robot.joints]"},
     params=("robot",),
     latex=r"m_{d'} = G\,(\Theta_d - \Theta_p)",

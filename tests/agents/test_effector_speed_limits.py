@@ -1,0 +1,45 @@
+"""e1_1 commands no joint faster than the arm's own speed limit (its URDF's), so the servos
+never fall behind the command (docs/reference-agent.md, "Another arm")."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from redcube.agents.a1 import effector
+from redcube.agents.a1.kinematics import arm_model
+from redcube.spec.load import load_spec
+from tests.conftest import SPECS
+
+ROBOTS = {
+    name: load_spec(SPECS / spec).devices["E1"].params["robot"]
+    for name, spec in (("reference", "agent_a1.yaml"), ("panda", "agent_a1_panda.yaml"))
+}
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_the_limits_are_the_urdfs(name: str) -> None:
+    robot = ROBOTS[name]
+    limits = arm_model(robot).model.velocityLimit
+    expected = {"reference": [np.pi] * 6, "panda": [2.175] * 4 + [2.61] * 3}[name]
+    np.testing.assert_allclose(limits, expected, rtol=1e-6)
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_a_step_too_fast_is_scaled_down_whole_and_a_slow_one_left_alone(name: str) -> None:
+    robot = ROBOTS[name]
+    limits = arm_model(robot).model.velocityLimit
+    home = np.array(robot["home"], dtype=float)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        direction = rng.normal(size=len(home))
+        fast = home + direction * 0.01  # 10 rad/s over 1 ms somewhere: beyond any limit
+        out = effector.within_speed_limits(fast, home, robot, period_s=0.001, speed_share=0.8)
+        step = out["theta_l"] - home
+        assert np.all(np.abs(step) <= 0.8 * limits * 0.001 + 1e-12)
+        assert np.isclose(np.max(np.abs(step) / (0.8 * limits * 0.001)), 1.0)  # as fast as allowed
+        ratio = step / (fast - home)  # every joint by one factor: the same direction, shorter
+        assert np.ptp(ratio) < 1e-9 and 0.0 < ratio[0] < 1.0
+        slow = home + direction / np.max(np.abs(direction)) * 0.5 * limits.min() * 0.001
+        kept = effector.within_speed_limits(slow, home, robot, period_s=0.001, speed_share=0.8)
+        assert np.array_equal(kept["theta_l"], slow)
