@@ -401,12 +401,7 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
     if problems:
         return None, problems
     data = cell_params(request)
-    cameras = data.get("cameras")
-    entries = (
-        [(name, c, ("cameras", name)) for name, c in cameras.items()]
-        if isinstance(cameras, dict)
-        else [("R1", data.get("camera"), ("camera",))]
-    )
+    entries = _camera_entries(data)
     for name, camera, at in entries:
         if isinstance(camera, dict) and "pose" in camera:
             try:
@@ -528,12 +523,7 @@ def _into_the_world(request: PlantRequest, data: dict[str, Any]) -> list[Problem
         except ValueError as exc:
             where = ("devices", name, "params", "container", "pose")
             out.append(Problem(where, f"container pose: {exc}"))
-    cameras = data.get("cameras")
-    entries = (
-        [(name, c, ("cameras", name)) for name, c in cameras.items()]
-        if isinstance(cameras, dict)
-        else [("R1", data.get("camera"), ("camera",))]
-    )
+    entries = _camera_entries(data)
     for name, camera, at in entries:
         if not isinstance(camera, dict) or "frame" not in camera:
             continue
@@ -574,6 +564,15 @@ def _in_world(base: Any, local: Any) -> dict[str, list[float]]:
         "xyz": [float(v) + 0.0 for v in world.translation],
         "rpy": [float(v) + 0.0 for v in pin.rpy.matrixToRpy(world.rotation)],
     }
+
+
+def _camera_entries(data: dict[str, Any]) -> list[tuple[str, Any, tuple[str, ...]]]:
+    """Each camera of the cell's parameters as (device name, its entry, where it is in
+    plant.params): the entries of `cameras`, or the one `camera` (R1's)."""
+    cameras = data.get("cameras")
+    if isinstance(cameras, dict):
+        return [(name, c, ("cameras", name)) for name, c in cameras.items()]
+    return [("R1", data.get("camera"), ("camera",))]
 
 
 def _arm_entries(data: dict[str, Any]) -> list[tuple[str, Any, tuple[str, ...]]]:
