@@ -353,7 +353,8 @@ agents:
                     label: round the base
                     extension: long moves go round the base, away from the singular axis
                     in: {X_0E: X_0E_hat, direct: aligned}
-                    params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
+                    params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25,
+                             robot: {device_param: E1.robot}}
                   - call: redcube.agents.a1.tracking:settle_first
                     label: a settled track first
                     extension: >-
@@ -436,7 +437,8 @@ agents:
                     label: round the base
                     extension: long moves go round the base, away from the singular axis
                     in: {X_0E: X_0E_hat}
-                    params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25}
+                    params: {max_turn_rad: 0.35, r_min: 0.30, z_min: 0.25,
+                             robot: {device_param: E1.robot}}
                   - call: redcube.agents.a1.control:regulator
                     label: regulator R
                     extension: >-
@@ -555,7 +557,7 @@ agents:
                     label: share of the motion, inverse kinematics
                     in: {motion: x_c.T_E_dpc, n_d: x_c.n_d, theta_p: theta_s}
                     params: {robot: {device_param: robot}, iterations: 2, one_step_error: 0.005,
-                             damping: 1.0e-9}
+                             damping: 1.0e-9, posture_rate: 0.0005}
                   - call: redcube.agents.a1.effector:within_speed_limits
                     label: within the joints' speed limits
                     extension: >-

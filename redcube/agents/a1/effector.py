@@ -85,7 +85,7 @@ def bounded_lag(
 @transition_block(
     reads={"motion": "pose", "n_d": "int", "theta_p": "vector[robot.joints]"},
     writes={"theta_d": "vector[robot.joints]"},
-    params=("robot", "iterations", "one_step_error", "damping"),
+    params=("robot", "iterations", "one_step_error", "damping", "posture_rate"),
     latex=r"\Theta_d = \mathcal{K}^{-1}\!\left(\mathcal{K}(\Theta_p)\,"
     r"\exp\!\left(\tfrac{1}{n_d}\log {}^{E}T_{d',c}\right);\ \Theta_p\right)",
 )
@@ -97,18 +97,30 @@ def inverse_kinematics_step(
     iterations: int = 2,
     one_step_error: float = 0.005,
     damping: float = 1e-9,
+    posture_rate: float = 0.0,
 ) -> dict[str, np.ndarray]:
     """Joint positions for this step's share of the relative motion, warm-started from Θ_p.
 
     A further iteration runs only when the error before an iteration exceeded
     `one_step_error` (a twist norm): a share of at most 1 mm and a few mrad from a warm start
     converges in one, leaving an error of the order of its square.
+
+    An arm of more than six joints can reach a TCP pose in many ways, and steps of least
+    norm let its joints wander among them: a Panda, after a few trips to the container and
+    back, had its base, its upper arm and its wrist at their limits (-2.97, -1.83 and -2.97
+    rad), where it reached no cube. So the first iteration also turns the joints, without
+    moving the TCP, towards the robot description's `home`, each by at most `posture_rate`
+    rad per step; six joints have no such freedom, and the step is what it was.
     """
     if _is_identity(motion):
         return {"theta_d": theta_p}  # no motion: nothing to solve (c1's Idle sends this)
     arm = arm_model(robot)
     share = pin.exp6(pin.log6(motion) * (1.0 / max(n_d, 1)))
-    q, err, target = arm.ik_step(theta_p, None, damping, relative=share)
+    posture = None
+    if posture_rate > 0.0 and arm.nq > 6:
+        home = np.asarray(robot["home"], dtype=float)
+        posture = np.clip(home - theta_p, -posture_rate, posture_rate)
+    q, err, target = arm.ik_step(theta_p, None, damping, relative=share, posture=posture)
     for _ in range(iterations - 1):
         if err < one_step_error:
             break  # Newton-like convergence: one iteration from so close leaves ~err² behind

@@ -99,7 +99,12 @@ class ArmModel:
         return pin.SE3(pin.updateFramePlacement(self.model, self.data, self.tcp_id))
 
     def ik_step(
-        self, q: np.ndarray, target: pin.SE3 | None, damping: float, relative: pin.SE3 | None = None
+        self,
+        q: np.ndarray,
+        target: pin.SE3 | None,
+        damping: float,
+        relative: pin.SE3 | None = None,
+        posture: np.ndarray | None = None,
     ) -> tuple[np.ndarray, float, pin.SE3]:
         """One damped-least-squares iteration towards `target`; new q, the error norm before
         it, and the target. With `relative` instead of a target, the target is X(q) · relative
@@ -109,6 +114,10 @@ class ArmModel:
         arm nears a singularity (manipulability sqrt(det J J^T) below `SINGULAR_W`, Nakamura's
         rule), so the step stays bounded there. The 6x6 solve uses Eigen's LDLT (eigenpy),
         several times cheaper than numpy's for so small a system.
+
+        `posture`, for an arm of more than six joints, is a joint step that the iteration
+        adds projected onto the Jacobian's null space (I - J⁺J), where it moves the joints
+        without moving the TCP; an arm of six joints has no such space, and it is ignored.
         """
         pin.computeJointJacobians(self.model, self.data, q)  # forward kinematics included
         current = pin.updateFramePlacement(self.model, self.data, self.tcp_id)
@@ -129,6 +138,8 @@ class ArmModel:
             JJt.flat[::7] += SINGULAR_DAMPING * (1.0 - w / SINGULAR_W) ** 2
             ldlt = eigenpy.LDLT(JJt)
         q_next = q + J.T @ ldlt.solve(err).ravel()
+        if posture is not None and self.nq > 6:
+            q_next += posture - J.T @ ldlt.solve(J @ posture).ravel()
         np.minimum(np.maximum(q_next, self.lower, out=q_next), self.upper, out=q_next)
         return q_next, math.sqrt(float(err @ err)), target
 

@@ -11,6 +11,8 @@ sweep through the cube or the belt.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -364,10 +366,36 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
+def turn_within_base_range(phi: float, turn: float, azimuths: tuple[float, float]) -> float:
+    """The turn from azimuth `phi` by `turn` (the shorter way), or the other way round when
+    the shorter way leaves `azimuths` (an interval of less than a full turn, unwrapped: the
+    TCP azimuths the base joint reaches) and the other stays in it."""
+    lo, hi = azimuths
+    if hi - lo >= 2 * math.pi:
+        return turn
+    start = lo + (phi - lo) % (2 * math.pi)  # phi's representative at or above lo
+    if start > hi:
+        return turn  # the gripper is where the range says it cannot be: leave it
+    if lo <= start + turn <= hi:
+        return turn
+    other = turn - math.copysign(2 * math.pi, turn)
+    return other if lo <= start + other <= hi else turn
+
+
+def _base_azimuths(robot: Mapping[str, Any]) -> tuple[float, float]:
+    from redcube.agents.a1.kinematics import arm_model
+
+    arm = arm_model(robot)
+    home = np.asarray(robot["home"], dtype=float)
+    tcp = arm.fk(home).translation
+    offset = math.atan2(tcp[1], tcp[0]) - float(home[0])
+    return float(arm.lower[0]) + offset, float(arm.upper[0]) + offset
+
+
 @transition_block(
     reads={"target": "pose", "X_0E": "pose", "direct": "bool"},
     writes={"routed": "pose", "direct_next": "bool"},
-    params=("max_turn_rad", "r_min", "z_min"),
+    params=("max_turn_rad", "r_min", "z_min", "robot"),
     latex=r"{}^{E}T_{r} = \mathrm{around}\left({}^{E}T_{a}\right)",
 )
 def around_the_base(
@@ -377,6 +405,7 @@ def around_the_base(
     max_turn_rad: float = 0.35,
     r_min: float = 0.30,
     z_min: float = 0.25,
+    robot: Mapping[str, Any] | None = None,
 ) -> dict[str, object]:
     """Long moves go round the arm's base on an arc instead of cutting across it.
 
@@ -385,11 +414,18 @@ def around_the_base(
     about the base differs from the gripper's by more than `max_turn_rad`, the target
     becomes a point that far round, at a radius of at least `r_min` and a height of at least
     `z_min`; the orientation is the target's.
+
+    The arc goes the shorter way round, unless the arm's base joint cannot turn that way:
+    with the robot description (`robot`), the azimuths the base joint reaches (its limits,
+    the TCP's azimuth at `home` less the joint's angle there) decide when they span less
+    than a full turn (`turn_within_base_range`).
     """
     X_0D = X_0E * target
     p, d = X_0E.translation, X_0D.translation
     phi_p, phi_d = math.atan2(p[1], p[0]), math.atan2(d[1], d[0])
     turn = _wrap(phi_d - phi_p)
+    if robot is not None:
+        turn = turn_within_base_range(phi_p, turn, _base_azimuths(robot))
     if abs(turn) <= max_turn_rad:
         return {"routed": target, "direct_next": direct}
     r_p, r_d = math.hypot(p[0], p[1]), math.hypot(d[0], d[1])
