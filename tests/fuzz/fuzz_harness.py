@@ -436,6 +436,13 @@ def _shape(message: str) -> str:
     return text[:120]
 
 
+def _written(use: Any) -> dict[str, Any]:
+    """A block use's parameters but those left at the block's own default, the same object
+    (the frozen IR holds the code's defaults too; `inf`, no limit, is one)."""
+    defaults = use.decl.params if use.decl is not None else {}
+    return {k: v for k, v in use.params.items() if not (k in defaults and defaults[k] is v)}
+
+
 def finite_numbers(system: Any) -> None:
     """A valid System holds only finite floats and integers below 2^63 in size."""
     import numpy as np
@@ -466,6 +473,9 @@ def finite_numbers(system: Any) -> None:
                     continue  # the plant's to check (a plant beside the spec: at run time)
                 if f.name == "params" and type(value).__name__ == "BlockDecl":
                     continue  # the defaults of the block's code (inf: no limit), not the spec's
+                if f.name == "params" and type(value).__name__ == "BlockUse":
+                    walk(_written(value), f"{where}.{f.name}", depth + 1)
+                    continue
                 walk(getattr(value, f.name), f"{where}.{f.name}", depth + 1)
         elif isinstance(value, dict):
             for k, v in value.items():
