@@ -69,7 +69,8 @@ def test_the_sizes_follow_the_arm() -> None:
 def test_a_short_run_drives_the_panda_to_the_first_cube(tmp_path) -> None:
     """The reference agent runs the 7-joint arm end to end: 7-element motor vectors go to
     the plant and come back, and c1 goes for the first red cube (14.1 s into the short
-    scenario's seed 1). It does not yet bin it (docs/reference-agent.md, "Another arm")."""
+    scenario's seed 1; the run ends before it is taken). What the Panda bins is measured in
+    docs/reference-agent.md, "Another arm"."""
     report, trace = tmp_path / "report.json", tmp_path / "trace.jsonl"
     result = CliRunner().invoke(
         app,
