@@ -370,10 +370,12 @@ agents:
                       on a crowded belt the gripper, low over the cube, went sideways through
                       the cubes next to it: when the track started again on another cube, and
                       when it followed a prediction unseen for longer than a grasp takes; it now
-                      rises first, and holds above a cube it has not seen for 0.4 s
+                      rises first, and holds above a cube it has not seen for 0.4 s unless the
+                      cube's track holds 10 measurements (one the arm hid, or that rode out of the
+                      view, held above so, rode past)
                     in: {target: settled, aligned: settled_aligned, X_0E: X_0E_hat, t_p: t_p_next,
                          n: n_next}
-                    params: {unseen_s: 0.4, n_min: 4, hover_m: 0.10, clear_z: 0.20, near_m: 0.05}
+                    params: {unseen_s: 0.4, n_min: 4, n_trusted: 10, hover_m: 0.10, clear_z: 0.20, near_m: 0.05}
                   - call: redcube.agents.a1.tracking:tracking_regulator
                     label: regulator R
                     extension: R for a moving target; 'arrived' stands for the seed's zero motion

@@ -175,6 +175,22 @@ def test_around_the_base_turns_by_at_most_the_step_and_keeps_its_distance():
     assert same["direct_next"] and same["routed"].isApprox(X_0E.actInv(close))
 
 
+def test_around_the_base_never_turns_through_the_azimuth_behind_the_arm():
+    # from the container's spot farthest round (azimuth -46 deg) to a cube at the view's
+    # upstream end (137 deg): 183 deg counter-clockwise, by the belt's side and the
+    # container's, not 177 deg clockwise behind the arm
+    X_0E = pin.SE3(DOWN, np.array([0.245, -0.255, 0.25]))
+    cube = pin.SE3(DOWN, np.array([-0.386, 0.356, 0.2]))
+    out = tracking.around_the_base(X_0E.actInv(cube), X_0E, True, max_turn_rad=0.35)
+    way = (X_0E * out["routed"]).translation
+    turn = math.atan2(way[1], way[0]) - math.atan2(-0.255, 0.245)
+    assert turn == pytest.approx(0.35, abs=1e-9)
+    # and back: clockwise, the same side
+    back = tracking.around_the_base(cube.actInv(X_0E), cube, True, max_turn_rad=0.35)
+    way = (cube * back["routed"]).translation
+    assert math.atan2(way[1], way[0]) - math.atan2(0.356, -0.386) == pytest.approx(-0.35)
+
+
 def test_grip_latches_and_status_waits_for_the_fingers_to_stall_on_the_cube():
     assert grasp.grip(False, False, 0.05, 0.01, 0.08) == {"w_e": 0.08, "closing_next": False}
     assert grasp.grip(True, False, 0.05, 0.01, 0.08) == {"w_e": 0.04, "closing_next": True}

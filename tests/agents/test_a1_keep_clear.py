@@ -70,3 +70,14 @@ def test_closing_fingers_keep_the_grasp_whatever_the_track():
     out = clear(X_0E, GRASP, t_p=3.0, closing=True)
     np.testing.assert_allclose(out["held_0"], GRASP, atol=1e-12)
     assert out["aligned"]
+
+
+def test_a_cube_with_a_long_track_is_followed_down_unseen():
+    """A track of n_trusted measurements or more: its cube rode the belt in view, and was
+    lost to sight behind the arm or past the view's end; the gripper is not held above it."""
+    X_0E = pin.SE3(DOWN, GRASP + [0.005, 0.0, 0.01])
+    trusted = clear(X_0E, GRASP, t_p=4.5, n=21, n_min=4, n_trusted=10, unseen_s=0.4)
+    np.testing.assert_allclose(trusted["held_0"], GRASP, atol=1e-12)
+    assert trusted["aligned"]
+    short = clear(X_0E, GRASP, t_p=4.5, n=9, n_min=4, n_trusted=10, unseen_s=0.4)
+    np.testing.assert_allclose(short["held_0"], GRASP + [0, 0, 0.10], atol=1e-12)

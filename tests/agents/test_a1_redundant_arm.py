@@ -70,8 +70,10 @@ def test_around_the_base_routes_a_panda_from_the_container_to_the_belt_in_front(
     X_0E = pin.SE3(np.diag([1.0, -1.0, -1.0]), np.array([0.245, -0.255, 0.25]))  # over a spot
     X_0D = pin.SE3(np.diag([1.0, -1.0, -1.0]), np.array([-0.384, 0.364, 0.22]))  # on the belt
     target = X_0E.actInv(X_0D)
-    for robot, sign in ((PANDA, 1.0), (REFERENCE, -1.0)):
+    # both anticlockwise, in front: the arc never turns through the azimuth behind the arm
+    # (the reference's base joint could turn the shorter way, behind, and got stuck there)
+    for robot, sign in ((PANDA, 1.0), (REFERENCE, 1.0), (None, 1.0)):
         out = tracking.around_the_base(target, X_0E, True, robot=robot)
         waypoint = (X_0E * out["routed"]).translation
         turned = math.atan2(waypoint[1], waypoint[0]) - math.atan2(-0.255, 0.245)
-        assert math.copysign(1.0, turned) == sign  # the Panda anticlockwise, in front
+        assert math.copysign(1.0, turned) == sign

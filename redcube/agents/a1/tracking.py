@@ -237,7 +237,7 @@ def approach_from_above(
         "closing": "bool",
     },
     writes={"held": "pose", "held_aligned": "bool"},
-    params=("unseen_s", "n_min", "hover_m", "clear_z", "near_m"),
+    params=("unseen_s", "n_min", "n_trusted", "hover_m", "clear_z", "near_m"),
     latex=r"{}^{E}T_{h} = \mathrm{clear}\left({}^{E}T_{a},\ {}^{E}T_{d,c},\ t - \hat t_G\right)",
 )
 def keep_clear_of_neighbours(
@@ -251,6 +251,7 @@ def keep_clear_of_neighbours(
     closing: bool,
     unseen_s: float = 0.4,
     n_min: int = 0,
+    n_trusted: int = 2**31 - 1,
     hover_m: float = 0.10,
     clear_z: float = 0.20,
     near_m: float = 0.05,
@@ -265,7 +266,11 @@ def keep_clear_of_neighbours(
       grasp closes about 0.2 s after the last sight; a track that coasts longer is of a
       cube the fingers met, or one the camera no longer finds, and followed at the grasp
       height it swept the open fingers along the belt. Held above it, the gripper waits
-      for the cube to be seen again, or for the Pick to give it up (`pick_status`);
+      for the cube to be seen again, or for the Pick to give it up (`pick_status`). A
+      track of `n_trusted` measurements or more is followed down even so: its cube rode
+      the belt in view for a while at the speed the track knows, and was lost to sight
+      because the arm came between it and the camera, or because it rode out of the
+      camera's view before the gripper was there; held above it, the gripper let it pass;
     - when the gripper is below `clear_z` (frame 0; the top of a 60 mm cube on the belt
       is at 0.16 m) and the target lies more than `near_m` away horizontally, the target is
       straight above the gripper: it rises clear of the cubes before it crosses them. The
@@ -277,7 +282,7 @@ def keep_clear_of_neighbours(
     """
     if closing:
         return {"held": target, "held_aligned": bool(aligned)}
-    if (t - t_p) > unseen_s and n >= n_min:
+    if (t - t_p) > unseen_s and n_min <= n < n_trusted:
         X_0D = X_0E * error  # the grasp pose in frame 0
         X_0A = pin.SE3(X_0D.rotation, X_0D.translation + hover_m * _Z)
         aligned = False
@@ -362,14 +367,10 @@ def tracking_regulator(
     return {"motion": pin.SE3(pin.exp3(rot), step), "arrived": arrived}
 
 
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
-
-
 def turn_within_base_range(phi: float, turn: float, azimuths: tuple[float, float]) -> float:
-    """The turn from azimuth `phi` by `turn` (the shorter way), or the other way round when
-    the shorter way leaves `azimuths` (an interval of less than a full turn, unwrapped: the
-    TCP azimuths the base joint reaches) and the other stays in it."""
+    """The turn from azimuth `phi` by `turn`, or the other way round when that way leaves
+    `azimuths` (an interval of less than a full turn, unwrapped: the TCP azimuths the base
+    joint reaches) and the other stays in it."""
     lo, hi = azimuths
     if hi - lo >= 2 * math.pi:
         return turn
@@ -415,15 +416,22 @@ def around_the_base(
     becomes a point that far round, at a radius of at least `r_min` and a height of at least
     `z_min`; the orientation is the target's.
 
-    The arc goes the shorter way round, unless the arm's base joint cannot turn that way:
-    with the robot description (`robot`), the azimuths the base joint reaches (its limits,
-    the TCP's azimuth at `home` less the joint's angle there) decide when they span less
-    than a full turn (`turn_within_base_range`).
+    The way round never crosses the azimuth ±π (frame 0's -x, behind the arm, away from
+    the belt and the container): azimuths are taken in (-π, π] and not wrapped, so a turn
+    of more than half a circle goes the long way. Released over the container's spots
+    farthest round (azimuth -46°), the gripper's way to a cube at the upstream end of the
+    view (137°) was shorter the other way round; the arm went behind itself, stuck there
+    for 2 s, and the cube rode past.
+
+    It goes the other way round if the arm's base joint cannot turn that way: with the
+    robot description (`robot`), the azimuths the base joint reaches (its limits, the TCP's
+    azimuth at `home` less the joint's angle there) decide when they span less than a full
+    turn (`turn_within_base_range`).
     """
     X_0D = X_0E * target
     p, d = X_0E.translation, X_0D.translation
     phi_p, phi_d = math.atan2(p[1], p[0]), math.atan2(d[1], d[0])
-    turn = _wrap(phi_d - phi_p)
+    turn = phi_d - phi_p
     if robot is not None:
         turn = turn_within_base_range(phi_p, turn, _base_azimuths(robot))
     if abs(turn) <= max_turn_rad:
