@@ -48,7 +48,18 @@ def test_both_agents_are_the_reference_design_bound_to_their_own_devices() -> No
 
 
 def _blocks(transition) -> list[tuple]:
-    return [(b.call, repr(dict(b.params)), repr(dict(b.inputs))) for b in transition.blocks]
+    """Each block's call, parameters and inputs; a parameter read from a device (each agent
+    reads its own arm's robot description) by the name it is read as."""
+    return [
+        (
+            b.call,
+            repr(
+                {k: "device parameter" if k in b.device_params else v for k, v in b.params.items()}
+            ),
+            repr(dict(b.inputs)),
+        )
+        for b in transition.blocks
+    ]
 
 
 def test_the_patched_picks_are_the_reference_s_with_only_the_coordination_added() -> None:
