@@ -53,7 +53,9 @@ def test_move_makes_the_commanded_motion_in_n_d_shares():
 
     arm = arm_model(ROBOT)
     start = arm.fk(HOME)
-    motion = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.03), np.array([0.01, 0.0, -0.005]))
+    # within 80 % of every joint's speed limit in 10 ms (1 cm along x from home turns the
+    # shoulder at 2.55 rad/s, which within_speed_limits slows: test_effector_speed_limits.py)
+    motion = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.02), np.array([0.005, 0.0, -0.0025]))
     runner.deliver("x_c", {"T_E_dpc": motion, "n_d": 10, "w_e": 0.05})
     total = np.zeros(6)
     for i in range(10):
