@@ -44,7 +44,7 @@ def test_the_reference_reads_its_arm_from_the_effector() -> None:
         for transition in behaviour.transitions
         for use in transition.blocks
     ]
-    assert len(uses) == 6
+    assert len(uses) == 7  # hold, forward kinematics; bounded lag, IK, speed limits, motors; pose
     for use in uses:
         assert use.params["robot"] == robot, use.id
         for vtype in [*use.decl.reads.values(), *use.decl.writes.values()]:
