@@ -35,6 +35,15 @@ def test_a_cube_low_over_the_belt_is_lifted_straight_up_first():
     assert not direct
 
 
+def test_a_cube_is_raised_straight_up_to_near_safe_z_before_it_goes_sideways():
+    """A slip while the cube is raised must drop it back onto the belt, not throw it."""
+    for z in (0.20, 0.25, 0.27):
+        target, _ = carry(at(-0.30, 0.40, z))
+        np.testing.assert_allclose(target, [-0.30, 0.40, 0.30], atol=1e-12)
+    target, _ = carry(at(-0.30, 0.40, 0.28))  # half way sideways 2 cm higher
+    np.testing.assert_allclose(target, [0.025, 0.125, 0.30], atol=1e-12)
+
+
 def test_at_the_way_s_height_it_travels_at_safe_z_towards_the_container():
     target, direct = carry(at(-0.30, 0.40, 0.295))
     np.testing.assert_allclose(target, [0.35, -0.15, 0.30], atol=1e-12)
@@ -46,6 +55,10 @@ def test_over_the_container_the_way_comes_down_in_a_funnel_onto_the_release_pose
     np.testing.assert_allclose(target, [0.35, -0.15, 0.27], atol=1e-12)
     target, direct = carry(at(0.35, -0.15, 0.26))
     np.testing.assert_allclose(target, [0.35, -0.15, 0.25], atol=1e-12)
+    assert direct
+    # at the release height, 1 cm off: still all the way sideways (not blocked by low_z)
+    target, direct = carry(at(0.36, -0.15, 0.25))
+    np.testing.assert_allclose(target, [0.35, -0.15, 0.26], atol=1e-12)
     assert direct
 
 
@@ -59,11 +72,10 @@ def test_the_target_changes_smoothly_with_the_gripper_s_height_and_position():
         dp *= 0.001 / np.linalg.norm(dp)
         a, _ = carry(at(*p))
         b, _ = carry(at(*(p + dp)))
-        # The share f of the way sideways grows by 1 per 9 cm of height (per 4 cm right over
-        # the release pose): a 1 mm step moves the target by about 1 mm, plus 1/90 of the
-        # horizontal distance s still to go, plus at most 1.25 mm near the funnel's foot.
+        # The share f of the way sideways grows by 1 per 2 cm of height: a 1 mm step moves
+        # the target by about 1 mm (funnel) plus 1/20 of the horizontal distance s to go.
         s = float(np.linalg.norm(RELEASE.translation[:2] - p[:2]))
-        assert np.linalg.norm(a - b) <= 0.0035 + 0.012 * s
+        assert np.linalg.norm(a - b) <= 0.0035 + 0.051 * s
 
 
 def test_the_old_rise_first_rule_switched_at_the_boundary_where_the_new_way_does_not():
@@ -76,7 +88,7 @@ def test_the_old_rise_first_rule_switched_at_the_boundary_where_the_new_way_does
     ]
     assert np.linalg.norm(old[0] - old[1]) > 0.1  # the release pose, then straight up
     new = [carry(X)[0] for X in (above, below)]
-    assert np.linalg.norm(new[0] - new[1]) < 0.002
+    assert np.linalg.norm(new[0] - new[1]) < 0.01  # 1/20 of the 0.16 m to go, at most
 
 
 def test_the_regulator_brakes_to_stop_at_the_target():

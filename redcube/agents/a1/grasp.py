@@ -108,7 +108,7 @@ def pick_status(
     latex=r"{}^{E}T_{a} = \mathrm{carry}\left({}^{E}T_{d,c}\right)",
 )
 def carry_over(
-    error: pin.SE3, X_0E: pin.SE3, safe_z: float = 0.30, low_z: float = 0.20, slope: float = 1.0
+    error: pin.SE3, X_0E: pin.SE3, safe_z: float = 0.30, low_z: float = 0.27, slope: float = 1.0
 ) -> dict[str, object]:
     """Place's way to the release pose (`error`), a continuous function of where the gripper
     is, so that its target never jumps from one step to the next.
@@ -117,19 +117,22 @@ def carry_over(
     `safe_z` far off and comes down over the release pose in a funnel, `slope` × s above it
     (so the gripper travels at `safe_z` and descends only over the container). The target
     is the way's height above a point a share f of the way from the gripper to the release
-    pose horizontally: f is 0 (straight up) while the gripper is below `low_z`, rises with
-    its height, and is 1 from 1 cm below the way's height on. So a cube is lifted off the
-    belt before it travels sideways, as `lift_first` lifts it, but a gripper that sags
-    below `safe_z` on its way over, or overshoots its descent, is not sent straight up
-    again: `lift_first`'s via point, taken below `safe_z` less 1 cm, and its straight line
-    to the release pose above it, made the gripper bob over the container. `direct`: f is 1.
+    pose horizontally: f is 0 (straight up) while the gripper is below `low_z` (or 3 cm
+    below the way's height, over the release pose), rises with its height, and is 1 from
+    1 cm below the way's height on. So a cube is lifted off the belt before it travels
+    sideways, as `lift_first` lifts it — a cube that slips out while it is raised falls
+    back onto the belt, where it is picked again; one that slipped once the arm had begun
+    to move sideways was thrown off the belt — but a gripper that sags below `safe_z` on
+    its way over, or overshoots its descent, is not sent straight up again: `lift_first`'s
+    via point, taken below `safe_z` less 1 cm, and its straight line to the release pose
+    above it, made the gripper bob over the container. `direct`: f is 1.
     """
     X_0D = X_0E * error  # the release pose in frame 0
     p, d = X_0E.translation, X_0D.translation
     s = float(np.linalg.norm((d - p)[:2]))
     way_z = float(d[2]) + min(max(safe_z - float(d[2]), 0.0), slope * s)
-    span = max(way_z - 0.01 - low_z, 0.01)
-    f = min(max((float(p[2]) - low_z) / span, 0.0), 1.0)
+    low = min(low_z, way_z - 0.03)
+    f = min(max((float(p[2]) - low) / (way_z - 0.01 - low), 0.0), 1.0)
     xy = p[:2] + f * (d[:2] - p[:2])
     X_0A = pin.SE3(X_0D.rotation, np.array([xy[0], xy[1], way_z]))
     return {"target": X_0E.actInv(X_0A), "direct": bool(f >= 1.0)}
