@@ -72,3 +72,26 @@ def test_validate_loads_what_it_uses_and_not_the_simulator() -> None:
     validated = set(list(seen.values())[-1])
     assert {"yaml", "z3"} <= validated
     assert "pybullet" not in validated
+
+
+def test_python_dash_m_redcube_is_the_redcube_command_and_loads_only_the_cli() -> None:
+    # `python -X importtime -m redcube --help` measures the CLI's import cost: the package's
+    # own __main__ must answer as `redcube` does, without the heavy libraries
+    probe = (
+        "import runpy, sys, json\n"
+        "sys.argv = ['redcube', '--help']\n"
+        "try:\n"
+        "    runpy.run_module('redcube', run_name='__main__')\n"
+        "except SystemExit as stop:\n"
+        "    code = stop.code\n"
+        f"heavy = {HEAVY!r}\n"
+        "print(json.dumps({'code': code, 'heavy': sorted(m for m in sys.modules"
+        " if m.split('.')[0] in heavy)}))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    lines = done.stdout.strip().splitlines()
+    assert json.loads(lines[-1]) == {"code": 0, "heavy": []}
+    assert "Usage: redcube" in done.stdout
+    assert "validate" in done.stdout and "run" in done.stdout
