@@ -55,9 +55,7 @@ plant:
   scenario: scenarios/dense.yaml
   params:
     belt: {pose: {xyz: [0.525, 0.40, 0.10]}, length: 2.35}
-    arms:
-      E1: {}
-      E2: {base: {xyz: [1.2, 0.0, 0.0]}}
+    arms: {E1: {}, E2: {}}
     cameras: {R1: {}, R2: {}}
 
 devices:
@@ -74,9 +72,11 @@ devices:
             meaning: current motor shaft positions}
       w_c: {type: float, unit: m, meaning: measured gripper opening}
     params:
-      # agent_a1.yaml's arm and container; each arm's base pose is the plant's
-      # (plant.params.arms), and its container's pose is in its own frame 0 (its base
-      # frame), where its agent's c1 reads it ({device_param: E1.container.pose})
+      # agent_a1.yaml's arm and container; each arm's base is its pose in the world (W),
+      # where its agent's claims are put ({device_param: E1.base}), and its container's
+      # pose is in its own frame 0 (its base frame), where its agent's c1 reads it
+      # ({device_param: E1.container.pose})
+      base: identity
       container: &container
         pose: {xyz: [0.35, -0.15, 0.0], rpy: [0, 0, 0]}
       robot: &robot
@@ -93,7 +93,7 @@ devices:
     meaning: the downstream arm with its gripper; its base 1.2 m down the belt
     inputs: *arm_inputs
     outputs: *arm_outputs
-    params: {robot: *robot, container: *container}
+    params: {robot: *robot, container: *container, base: {xyz: [1.2, 0.0, 0.0]}}
   R1:
     kind: real_receptor
     period_ms: 40
@@ -142,7 +142,7 @@ agents:
                       - call: redcube.agents.a1.coordination:claim_in_world
                         label: the claim, in W
                         in: {p: p_next, v: v_next, t_p: t_p_next}
-                        params: {T_W_0: identity}
+                        params: {T_W_0: {device_param: E1.base}}
                     set: {p: p_W, v: v_W, t_p: t_W, t_sent: t_sent}
   a2:
     instance_of: picker
@@ -173,7 +173,7 @@ agents:
                         label: leave a1's cube alone
                         extension: *why
                         in: {closing: closing_next, p_k: x_k.p, v_k: x_k.v, t_k: x_k.t_p, t_sent: x_k.t_sent}
-                        params: {T_W_0: {xyz: [1.2, 0.0, 0.0], rpy: [0, 0, 0]}, belt_direction: [1, 0, 0],
+                        params: {T_W_0: {device_param: E2.base}, belt_direction: [1, 0, 0],
                                  clearance_m: 0.40, hold_s: 2.0}
                 1:
                   blocks:

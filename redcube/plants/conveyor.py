@@ -56,6 +56,8 @@ ARM_PARAMS = {
     "home, base, inertia",
     "container": "the arm's container: pose (in the arm's frame 0, its base frame), "
     "inner_size, wall_height, wall_thickness",
+    "base": "the arm's base pose in the world (the robot description's base, given apart "
+    "from it: one description shared by several arms, each with its own base)",
 }
 ROBOT_KEYS = {
     "urdf": "urdf_path",
@@ -336,12 +338,17 @@ def cell_params(request: PlantRequest) -> dict[str, Any]:
     for name in arm_names:
         arm = request.devices.get(name)
         robot = arm.params.get("robot") if arm is not None else None
-        if not isinstance(robot, Mapping):
-            continue
-        entry = _entry(data, "arms", name, "arm")
+        settings = {
+            **(
+                {ROBOT_KEYS.get(k, f"robot.{k}"): v for k, v in robot.items()}
+                if isinstance(robot, Mapping)
+                else {}
+            ),
+            **({"base": arm.params["base"]} if arm is not None and "base" in arm.params else {}),
+        }
+        entry = _entry(data, "arms", name, "arm") if settings else None
         if entry is not None:
-            for key, value in robot.items():
-                entry[ROBOT_KEYS.get(key, f"robot.{key}")] = copy.deepcopy(value)
+            entry.update(copy.deepcopy(settings))
     for name in arm_names:
         arm = request.devices.get(name)
         container = arm.params.get("container") if arm is not None else None
@@ -425,7 +432,9 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
                 device = request.devices.get(name)
                 robot = device.params.get("robot") if device is not None else None
                 where = (
-                    ("devices", name, "params", "robot", robot_key)
+                    ("devices", name, "params", key)
+                    if device is not None and key == "base" and "base" in device.params
+                    else ("devices", name, "params", "robot", robot_key)
                     if isinstance(robot, Mapping) and robot_key in robot
                     else ("plant", "params", *at, key)
                 )
@@ -447,7 +456,7 @@ def _config(request: PlantRequest) -> tuple[Any, list[Problem | Diagnostic]]:
     for loc, message in placement_problems(config):
         problems.append(
             Problem(
-                ("plant", "params", *loc),
+                _spec_path(request, loc),
                 message,
                 hint="move the arm's base further from the other arm or the container",
             )
@@ -496,6 +505,37 @@ def _given_twice(request: PlantRequest) -> list[Problem]:
                             "it there)",
                         )
                     )
+    for name in arm_names:
+        device = request.devices.get(name)
+        if device is None or "base" not in device.params:
+            continue
+        robot = device.params.get("robot")
+        entries = params.get("arms")
+        many = isinstance(entries, Mapping)
+        cell = entries.get(name) if many else params.get("arm")
+        cell_at = f"arms.{name}" if many else "arm"
+        elsewhere = [
+            text
+            for text, given in (
+                (
+                    f"in {name}'s robot description (robot.base)",
+                    isinstance(robot, Mapping) and "base" in robot,
+                ),
+                (
+                    f"in plant.params.{cell_at}.base",
+                    isinstance(cell, Mapping) and "base" in cell,
+                ),
+            )
+            if given
+        ]
+        if elsewhere:
+            out.append(
+                Problem(
+                    ("devices", name, "params", "base"),
+                    f"{name}'s base is given twice: here and {elsewhere[0]}",
+                    hint="give it once (the device's base, or its robot description's)",
+                )
+            )
     return out
 
 
@@ -623,6 +663,8 @@ def _spec_path(request: PlantRequest, loc: tuple[Any, ...]) -> tuple[str | int, 
         device = request.devices.get(name)
         robot = device.params.get("robot") if device is not None else None
         key = ARM_FIELDS.get(str(rest[0]), str(rest[0]).removeprefix("robot."))
+        if device is not None and key == "base" and "base" in device.params:
+            return ("devices", name, "params", "base", *rest[1:])
         if isinstance(robot, Mapping) and key in robot:
             return ("devices", name, "params", "robot", key, *rest[1:])
     return ("plant", "params", *loc)

@@ -159,12 +159,27 @@ def test_each_agent_reads_the_poses_of_its_own_devices_written_once() -> None:
         c1 = system.agents[agent].subsystems["c1"]
         assert c1.memory["T_0_C"].device_param == f"{camera}'s pose"
         assert c1.memory["T_0_P"].device_param == f"{arm}'s container.pose"
-        (measure,) = system.agents[agent].subsystems["r1_1"].behaviours["Measure"].transitions[
-            1
-        ].blocks
+        (measure,) = (
+            system.agents[agent].subsystems["r1_1"].behaviours["Measure"].transitions[1].blocks
+        )
         assert measure.device_params["T_0_C"] == f"{camera}'s pose"
     params = system.devices["R2"].params
     assert params["frame"] == "E2" and params["pose"] == system.devices["R1"].params["pose"]
+    # each arm's base too: the plant places the arm by its device's `base`, and the agent's
+    # coordination reads the same parameter (a2's claims put in its frame 0 through it)
+    assert text.count("1.2, 0.0, 0.0") == 1 and "base:" not in text.split("devices:")[0]
+    for agent, arm, call in (("a1", "E1", "claim_in_world"), ("a2", "E2", "yield_to_claim")):
+        c1 = system.agents[agent].subsystems["c1"]
+        (block,) = (
+            b
+            for tr in c1.behaviours["Pick"].transitions
+            for b in tr.blocks
+            if b.call.endswith(call)
+        )
+        assert block.device_params["T_W_0"] == f"{arm}'s base"
+    layout = _cell(system).arm_layout()
+    assert layout["E2"][0].base.xyz == pytest.approx([1.2, 0.0, 0.0])
+    assert layout["E1"][0].base.xyz == pytest.approx([0.0, 0.0, 0.0])
 
 
 def test_each_arm_stands_to_its_part_of_the_belt_as_the_one_arm_cell_s_and_they_are_apart() -> None:

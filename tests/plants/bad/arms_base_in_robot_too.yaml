@@ -1,0 +1,42 @@
+# expect: 29:59: error: E2's base is given twice: here and in E2's robot description (robot.base) | hint: give it once
+redcube: 1
+name: u
+plant:
+  model: conveyor_cell
+  params:
+    arms:
+      E1: {container: {pose: {xyz: [-0.3, -0.6, 0]}}}
+      E2: {container: {pose: {xyz: [0.6, -0.6, 0]}}}
+devices:
+  E1:
+    kind: real_effector
+    period_ms: 1
+    inputs:
+      m_dp: {type: vector, size: 6, unit: rad}
+      w_e: {type: float, unit: m}
+    outputs:
+      m_c: {type: vector, size: 6, unit: rad}
+      w_c: {type: float, unit: m}
+  E2:
+    kind: real_effector
+    period_ms: 1
+    inputs:
+      m_dp: {type: vector, size: 6, unit: rad}
+      w_e: {type: float, unit: m}
+    outputs:
+      m_c: {type: vector, size: 6, unit: rad}
+      w_c: {type: float, unit: m}
+    params: {robot: {base: {xyz: [1.2, 0.0, 0.0]}}, base: {xyz: [1.2, 0.0, 0.0]}}
+  R1:
+    kind: real_receptor
+    period_ms: 40
+    outputs:
+      image: {type: image, shape: [480, 640, 3]}
+agents:
+  a:
+    subsystems:
+      c:
+        kind: control
+        period_ms: 100
+        behaviours:
+          Run: {initial: true, terminal: false}
