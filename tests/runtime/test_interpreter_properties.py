@@ -248,7 +248,16 @@ def test_a1_scripted_cycle_goes_free_busy_free():
     assert steps[-1][:2] == ("Pick", "BUSY")
     step(t + 0.03, 0.05)  # far from the container: carry on, still gripping
     assert steps[-1] == ("Place", "BUSY", pytest.approx(0.05 - MEM["k"]))
-    where[0] = MEM["T_0_P"] * MEM["T_EP_d"].inverse()
+    # over the container, at the first cube's release spot (release_spot's first of its grid)
+    (spot_block,) = (
+        b
+        for tr in C1.behaviours["Place"].transitions
+        for b in tr.blocks
+        if b.call.endswith(":release_spot")
+    )
+    x, y = spot_block.params["spots"][0]
+    spot = pin.SE3(np.eye(3), np.array([float(x), float(y), 0.0]))
+    where[0] = MEM["T_0_P"] * spot * MEM["T_EP_d"].inverse()
     for j in range(10):  # over the container: once the command in flight has died down, open
         step(t + 0.04 + j * 0.01, 0.05)
         if steps[-1][2] == MEM["w_max"]:
@@ -273,7 +282,7 @@ def test_trace_lines_are_valid_json_and_flushed_before_the_end(tmp_path):
     final = trace_path.read_text(encoding="utf-8").splitlines(keepends=True)
     assert len(seen) == 5 and final[0].startswith('{"type":"header"')
     for t_ms, lines in seen:
-        assert lines == final[:len(lines)]  # what was there stays, nothing half written
+        assert lines == final[: len(lines)]  # what was there stays, nothing half written
         records = [json.loads(line, parse_constant=_no_constant) for line in lines]
         assert all(line.endswith("\n") for line in lines)
         assert [r["type"] for r in records].count("end") == 0
