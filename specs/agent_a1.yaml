@@ -434,7 +434,7 @@ agents:
                       smoothly with the gripper's pose; a rise-first rule that switched on and off
                       as the gripper crossed a height made it bob over the container
                     in: {X_0E: X_0E_hat}
-                    params: {safe_z: 0.30, low_z: 0.27, slope: 1.0}
+                    params: {safe_z: 0.30, low_z: 0.27, slope: 1.0, over_m: 0.05}
                   - call: redcube.agents.a1.tracking:around_the_base
                     label: round the base
                     extension: long moves go round the base, away from the singular axis

@@ -62,16 +62,43 @@ def test_over_the_container_the_way_comes_down_in_a_funnel_onto_the_release_pose
     assert direct
 
 
-def test_the_target_changes_smoothly_with_the_gripper_s_height_and_position():
+def test_a_gripper_that_overshot_under_the_release_pose_beside_it_goes_back_to_it():
+    """Seen on dense.yaml (two arms, seed 5): the arm, 2.3 cm beside the release pose and
+    3.5 cm under it, was sent straight up (f 0 below the way's height less 3 cm), came down
+    on the release pose, overshot again, and rose and fell so for 35 s without letting go.
+    Over the release pose (within over_m / 2) the way goes to it however low the gripper is."""
+    low = at(0.36, -0.167, 0.215)  # 2.0 cm off horizontally, 3.5 cm too low
+    target, direct = carry(low)
+    np.testing.assert_allclose(target[:2], low.translation[:2], atol=1e-12)  # straight up
+    assert not direct
+    s = float(np.linalg.norm(low.translation[:2] - RELEASE.translation[:2]))
+    target, direct = carry(low, over_m=0.05)
+    np.testing.assert_allclose(target, [0.35, -0.15, 0.25 + s], atol=1e-12)  # the funnel
+    assert direct
+    # farther off, the share sideways falls back to the height's: 0 at over_m
+    target, _ = carry(at(0.35 + 0.0375, -0.15, 0.215), over_m=0.05)
+    np.testing.assert_allclose(target[:2], [0.36875, -0.15], atol=1e-12)  # half way
+    target, direct = carry(at(0.35 + 0.06, -0.15, 0.215), over_m=0.05)
+    np.testing.assert_allclose(target[:2], [0.41, -0.15], atol=1e-12)
+    assert not direct
+    # and a cube on the belt is still lifted straight up first
+    target, _ = carry(at(-0.30, 0.40, 0.13), over_m=0.05)
+    np.testing.assert_allclose(target, [-0.30, 0.40, 0.30], atol=1e-12)
+
+
+@pytest.mark.parametrize("over_m", [0.0, 0.05])
+def test_the_target_changes_smoothly_with_the_gripper_s_height_and_position(over_m):
     """No switch: a gripper sagging or overshooting by a millimetre moves the target by
     about as much, never to a via point straight above it (which made it bob)."""
     rng = np.random.default_rng(3)
     for _ in range(2000):
         p = np.array([rng.uniform(-0.4, 0.5), rng.uniform(-0.3, 0.6), rng.uniform(0.12, 0.34)])
+        if rng.random() < 0.3:  # many over the release pose
+            p[:2] = RELEASE.translation[:2] + rng.uniform(-0.06, 0.06, size=2)
         dp = rng.normal(size=3)
         dp *= 0.001 / np.linalg.norm(dp)
-        a, _ = carry(at(*p))
-        b, _ = carry(at(*(p + dp)))
+        a, _ = carry(at(*p), over_m=over_m)
+        b, _ = carry(at(*(p + dp)), over_m=over_m)
         # The share f of the way sideways grows by 1 per 2 cm of height: a 1 mm step moves
         # the target by about 1 mm (funnel) plus 1/20 of the horizontal distance s to go.
         s = float(np.linalg.norm(RELEASE.translation[:2] - p[:2]))

@@ -104,11 +104,16 @@ def pick_status(
 @transition_block(
     reads={"error": "pose", "X_0E": "pose"},
     writes={"target": "pose", "direct": "bool"},
-    params=("safe_z", "low_z", "slope"),
+    params=("safe_z", "low_z", "slope", "over_m"),
     latex=r"{}^{E}T_{a} = \mathrm{carry}\left({}^{E}T_{d,c}\right)",
 )
 def carry_over(
-    error: pin.SE3, X_0E: pin.SE3, safe_z: float = 0.30, low_z: float = 0.27, slope: float = 1.0
+    error: pin.SE3,
+    X_0E: pin.SE3,
+    safe_z: float = 0.30,
+    low_z: float = 0.27,
+    slope: float = 1.0,
+    over_m: float = 0.0,
 ) -> dict[str, object]:
     """Place's way to the release pose (`error`), a continuous function of where the gripper
     is, so that its target never jumps from one step to the next.
@@ -125,7 +130,12 @@ def carry_over(
     to move sideways was thrown off the belt — but a gripper that sags below `safe_z` on
     its way over, or overshoots its descent, is not sent straight up again: `lift_first`'s
     via point, taken below `safe_z` less 1 cm, and its straight line to the release pose
-    above it, made the gripper bob over the container. `direct`: f is 1.
+    above it, made the gripper bob over the container. Over the release pose — within
+    `over_m` / 2 of it horizontally, f rising to 1 from `over_m` in — f is 1 however low the
+    gripper is: one that overshot its descent under the release pose is not sent straight
+    up, a few centimetres beside it, to come down and overshoot again (an arm caught so
+    rose and fell between 0.21 and 0.31 m, 2 cm beside the release pose, for 35 s, and
+    never let go). `direct`: f is 1.
     """
     X_0D = X_0E * error  # the release pose in frame 0
     p, d = X_0E.translation, X_0D.translation
@@ -133,6 +143,8 @@ def carry_over(
     way_z = float(d[2]) + min(max(safe_z - float(d[2]), 0.0), slope * s)
     low = min(low_z, way_z - 0.03)
     f = min(max((float(p[2]) - low) / (way_z - 0.01 - low), 0.0), 1.0)
+    if over_m > 0.0:
+        f = max(f, min(max((over_m - s) / (over_m / 2), 0.0), 1.0))
     xy = p[:2] + f * (d[:2] - p[:2])
     X_0A = pin.SE3(X_0D.rotation, np.array([xy[0], xy[1], way_z]))
     return {"target": X_0E.actInv(X_0A), "direct": bool(f >= 1.0)}
