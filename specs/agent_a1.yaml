@@ -336,7 +336,7 @@ agents:
                          t_p: track_t, w_f: track_w, yaw_f: track_yaw, n: track_n}
                     params: {belt_direction: [1, 0, 0], gain_v: 0.3, gate_m: 0.03, outlier_m: 0.0025,
                              outlier_w_m: 0.002, stale_s: 0.3, lead_s: 0.01, max_speed: 0.2,
-                             restart_speed: 0.15, restart_w_m: 0.002}
+                             restart_speed: 0.15, restart_w_m: 0.002, other_m: 0.08, other_stale_s: 0.8}
                   - call: redcube.agents.a1.control:object_in_gripper
                     label: object in the gripper frame
                     in: {X_0E: X_0E_hat, X_0C: T_0_C, X_CG: X_CG_hat}

@@ -83,6 +83,27 @@ def test_a_far_measurement_is_ignored_while_the_track_is_fresh_and_taken_when_st
     np.testing.assert_allclose(taken["p_next"], [-0.45, 0.4, 0.125], atol=1e-12)
 
 
+def test_another_cube_far_off_starts_the_track_again_only_after_the_longer_wait():
+    """A cube hidden under the arm coming down on it: the camera reports the next cube
+    upstream (0.27 m behind the prediction), which a track of three or more measurements
+    takes only after `other_stale_s`; a measurement 3.5 cm behind the prediction (the belt
+    stopped) still starts it again after `stale_s`, as before."""
+    base = dict(p=np.array([-0.12, 0.4, 0.125]), v=np.array([0.1, 0, 0]), t_p=1.0, w_f=0.05, n=9)
+    params = dict(stale_s=0.3, other_m=0.08, other_stale_s=0.8)
+    upstream = cube_in_camera(-0.39 + 0.1 * 0.32, 0.38)  # 0.27 m behind, 0.32 s on
+    kept = track(X_CG=upstream, t_img=1.32, t=1.33, **base, **params)
+    assert kept["n_next"] == 9 and kept["t_p_next"] == 1.0  # coasting on
+    np.testing.assert_allclose(kept["X_0G"].translation, [-0.12 + 0.1 * 0.34, 0.4, 0.125])
+    taken = track(X_CG=upstream, t_img=1.84, t=1.85, **base, **params)
+    assert taken["n_next"] == 1  # then the other cube
+    stopped = cube_in_camera(-0.12 + 0.1 * 0.32 - 0.035, 0.4)
+    assert track(X_CG=stopped, t_img=1.32, t=1.33, **base, **params)["n_next"] == 1
+    young = dict(base, n=2)  # a young track is no evidence of a cube riding the belt
+    assert track(X_CG=upstream, t_img=1.32, t=1.33, **young, **params)["n_next"] == 1
+    # without other_m (its default), the far cube is taken after stale_s
+    assert track(X_CG=upstream, t_img=1.32, t=1.33, **base, stale_s=0.3)["n_next"] == 1
+
+
 def test_closing_coasts_the_track():
     base = dict(
         p=np.array([-0.3, 0.4, 0.125]),

@@ -62,6 +62,8 @@ def _yaw(rotation: np.ndarray) -> float:
         "max_speed",
         "restart_speed",
         "restart_w_m",
+        "other_m",
+        "other_stale_s",
     ),
     latex=r"{}^{0}_{G}\hat T(t) = \mathrm{track}\left({}^{0}T_{C}\,{}^{C}_{G}T_c,\ t_{img}\right)",
 )
@@ -88,6 +90,8 @@ def track_cube(
     max_speed: float = 0.2,
     restart_speed: float = math.inf,
     restart_w_m: float = math.inf,
+    other_m: float = math.inf,
+    other_stale_s: float = 0.0,
 ) -> dict[str, object]:
     """Fold a new camera measurement into the cube's track and predict its pose now + lead.
 
@@ -104,7 +108,13 @@ def track_cube(
     cube falling back onto it looks bigger and farther from the camera's axis the higher it
     is, so it seems to rush along and to shrink as it falls); the rest correct position,
     width, yaw and — along the belt's known direction, filtered by `gain_v` — the speed,
-    limited to `max_speed`.
+    limited to `max_speed`. A measurement farther than `other_m` from the prediction of a
+    track of three or more is of another cube, not of this one on a belt that changed speed
+    (the belt stopping for `stale_s` puts the cube 3 cm behind its prediction, not 8): it
+    starts the track again only once the track has had nothing for `other_stale_s`. The
+    camera loses the tracked cube under the arm coming down on it, and a track started
+    again on the next cube upstream after `stale_s` took the arm away from its cube, which
+    rode on past it.
     Once the gripper closes the track is coasted.
     """
     along = np.asarray(belt_direction, dtype=float)
@@ -126,6 +136,8 @@ def track_cube(
             max_speed,
             restart_speed,
             restart_w_m,
+            other_m,
+            other_stale_s,
         )
     p_next, v_next, t_next, w_next, yaw_next, n_next = state
     position = p_next + v_next * (t + lead_s - t_next)
@@ -156,13 +168,18 @@ def _fold(
     max_speed: float,
     restart_speed: float = math.inf,
     restart_w_m: float = math.inf,
+    other_m: float = math.inf,
+    other_stale_s: float = 0.0,
 ) -> tuple:
     p, v, t_p, w_f, yaw_f, n = state
     measured = X_0G_meas.translation.copy()
     yaw = _yaw(X_0G_meas.rotation)
     jump = float(np.linalg.norm(measured - (p + v * (t_img - t_p))))
     restart = (measured, np.zeros(3), t_img, w, yaw, 1)
-    if n == 0 or (jump > gate_m and (t_img - t_p) > stale_s):
+    unseen = t_img - t_p
+    if n == 0 or (jump > gate_m and unseen > stale_s):
+        if n >= 3 and jump > other_m and unseen <= other_stale_s:
+            return state  # another cube, while this one is hidden
         return restart
     if jump > gate_m or (n >= 3 and (jump > outlier_m or abs(w - w_f) > outlier_w_m)):
         return state
