@@ -381,7 +381,7 @@ agents:
                     extension: R for a moving target; 'arrived' stands for the seed's zero motion
                     in: {error: held, v: settled_v, X_0E: X_0E_hat, aligned: held_aligned}
                     params: {period_s: 0.01, max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002,
-                             tolerance_rad: 0.035, gain: 0.6}
+                             tolerance_rad: 0.035, gain: 0.6, brake_mps2: 10.0}
                   - call: redcube.agents.a1.grasp:grip
                     label: gripper
                     in: {w: w_next}

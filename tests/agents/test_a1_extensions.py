@@ -180,6 +180,38 @@ def test_tracking_regulator_saturates_feeds_forward_and_arrives_only_at_the_gras
     ]
 
 
+def test_tracking_regulator_brakes_its_feedback_to_stop_at_the_grasp_and_keeps_the_belt_s():
+    """An arm that lags its command came down on the cube at 1 m/s and overshot the grasp
+    height (a Panda, by 2 cm, onto the belt): the feedback is at most sqrt(2 a d) per step,
+    the belt's feed-forward on top."""
+    X_0E = pin.SE3(DOWN, np.array([0.0, 0.4, 0.2]))
+    far = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.5]))
+    out = tracking.tracking_regulator(far, np.zeros(3), X_0E, aligned=False, brake_mps2=10.0)
+    assert np.linalg.norm(out["motion"].translation) == pytest.approx(0.01)  # still capped
+    near = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.02]))
+    free = tracking.tracking_regulator(near, np.zeros(3), X_0E, aligned=False)
+    assert free["motion"].translation[2] == pytest.approx(0.01)  # gain 0.6 of 2 cm, capped
+    braked = tracking.tracking_regulator(near, np.zeros(3), X_0E, aligned=False, brake_mps2=10.0)
+    # sqrt(2 * 10 * 0.02) = 0.632 m/s: 6.3 mm in 10 ms
+    np.testing.assert_allclose(
+        braked["motion"].translation, [0, 0, math.sqrt(0.4) * 0.01], atol=1e-12
+    )
+    belt = tracking.tracking_regulator(
+        near, np.array([0.1, 0, 0]), X_0E, aligned=False, brake_mps2=10.0
+    )
+    np.testing.assert_allclose(
+        belt["motion"].translation, [0.001, 0, math.sqrt(0.4) * 0.01], atol=1e-12
+    )
+    close = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.001]))  # gain alone is slower here
+    np.testing.assert_allclose(
+        tracking.tracking_regulator(close, np.zeros(3), X_0E, aligned=False, brake_mps2=10.0)[
+            "motion"
+        ].translation,
+        [0, 0, 0.0006],
+        atol=1e-12,
+    )
+
+
 def test_around_the_base_turns_by_at_most_the_step_and_keeps_its_distance():
     X_0E = pin.SE3(DOWN, np.array([0.35, -0.15, 0.25]))
     goal = pin.SE3(DOWN, np.array([-0.3, 0.4, 0.2]))

@@ -345,7 +345,15 @@ def _straight_up(X_0E: pin.SE3, X_0D: pin.SE3, safe_z: float, near_m: float) -> 
 @transition_block(
     reads={"error": "pose", "v": "vector[3]", "X_0E": "pose", "aligned": "bool"},
     writes={"motion": "pose", "arrived": "bool"},
-    params=("period_s", "max_step_m", "max_step_rad", "tolerance_m", "tolerance_rad", "gain"),
+    params=(
+        "period_s",
+        "max_step_m",
+        "max_step_rad",
+        "tolerance_m",
+        "tolerance_rad",
+        "gain",
+        "brake_mps2",
+    ),
     latex=r"{}^{E}T_{d',c} = R\left({}^{E}T_{a}\right)\,\exp\left(\hat v\,\Delta t\right)",
 )
 def tracking_regulator(
@@ -359,15 +367,25 @@ def tracking_regulator(
     tolerance_m: float = 0.002,
     tolerance_rad: float = 0.035,
     gain: float = 0.6,
+    brake_mps2: float = math.inf,
 ) -> dict[str, object]:
     """The regulator R for a moving target: feedback on the error plus the belt's motion.
 
     The feedback takes `gain` of the error per step, limited with the feed-forward to
     `max_step_m` (1 cm in 10 ms: the tip's 1 m/s) and `max_step_rad`. With a moving target
     the motion is never zero, so `arrived` (the error within tolerance at the grasp pose
-    itself) stands for the seed's "the motion is zero".
+    itself) stands for the seed's "the motion is zero". With `brake_mps2` the feedback is
+    also at most the speed from which the tip stops at the target braking at that rate
+    (sqrt(2 a d) per second): the arm lags its command, and an arm coming down on its cube
+    at the full step overshot the grasp height — a Panda by 2 cm, onto the belt, bouncing
+    up and down over the cube until the Pick was given up.
     """
     p = error.translation * gain
+    if math.isfinite(brake_mps2):  # the feedback no faster than stops at the target
+        to_go = float(np.linalg.norm(error.translation))
+        most = math.sqrt(2.0 * brake_mps2 * to_go) * period_s
+        if float(np.linalg.norm(p)) > most:
+            p *= most / float(np.linalg.norm(p))
     rot = pin.log3(error.rotation) * gain
     ff = X_0E.rotation.T @ (np.asarray(v, dtype=float) * period_s)
     step = p + ff
