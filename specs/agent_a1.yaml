@@ -450,7 +450,7 @@ agents:
                       identity within a tolerance
                     in: {error: routed}
                     params: {max_step_m: 0.01, max_step_rad: 0.03, tolerance_m: 0.002, tolerance_rad: 0.035, gain: 0.7,
-                             brake_mps2: 4.0, period_s: 0.01}
+                             brake_mps2: 4.0, period_s: 0.01, brake_radps2: 10.0}
                   - call: redcube.agents.a1.grasp:release
                     label: gripper
                     extension: >-

@@ -134,6 +134,24 @@ def test_the_regulator_brakes_to_stop_at_the_target():
     assert done["arrived"] and control.is_zero_motion(done["motion"])
 
 
+def test_the_regulator_brakes_its_turn_too():
+    """Seen on dense.yaml seed 5 (one arm and two): over the grid's first spot with its
+    17th cube the arm's tilt swung +-0.07 rad at the full 0.03 rad a step (3 rad/s) while
+    the gripper rose and fell through the release pose, never still within 5 mm of it, for
+    up to 35 s. The turn brakes as the tip does: at most sqrt(2 alpha theta) per step."""
+    tilt = pin.SE3(pin.rpy.rpyToMatrix(0.07, 0.0, 0.0), np.zeros(3))
+    free = control.regulator(tilt, max_step_rad=0.03, gain=0.7, tolerance_rad=0.035)
+    assert np.linalg.norm(pin.log3(free["motion"].rotation)) == pytest.approx(0.03)
+    braked = control.regulator(
+        tilt, max_step_rad=0.03, gain=0.7, tolerance_rad=0.035, brake_radps2=10.0, period_s=0.01
+    )
+    turn = pin.log3(braked["motion"].rotation)
+    np.testing.assert_allclose(turn, [math.sqrt(2 * 10.0 * 0.07) * 0.01, 0, 0], atol=1e-12)
+    small = pin.SE3(pin.rpy.rpyToMatrix(0.04, 0.0, 0.0), np.zeros(3))  # gain alone is slower
+    slow = control.regulator(small, gain=0.1, tolerance_rad=0.035, brake_radps2=10.0)
+    np.testing.assert_allclose(pin.log3(slow["motion"].rotation), [0.004, 0, 0], atol=1e-12)
+
+
 def release(X_0E: pin.SE3, X_0E_prev: pin.SE3, releasing: bool = False) -> dict:
     return grasp.release(X_0E, X_0E_prev, X_0P, X_EP_d, releasing, 0.04, 0.08)
 

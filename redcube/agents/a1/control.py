@@ -68,6 +68,7 @@ def pose_error(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE3]:
         "gain",
         "brake_mps2",
         "period_s",
+        "brake_radps2",
     ),
     latex=r"{}^{E}T_{d',c} = R\left({}^{E}T_{d,c}\right)",
 )
@@ -80,6 +81,7 @@ def regulator(
     gain: float = 1.0,
     brake_mps2: float = math.inf,
     period_s: float = 0.01,
+    brake_radps2: float = math.inf,
 ) -> dict[str, object]:
     """The regulator R: the share of the error allowed in one control step.
 
@@ -87,8 +89,9 @@ def regulator(
     may move `max_step_m` per step: 1 cm in 10 ms is the seed's 1 m/s) and, with
     `brake_mps2`, to the speed from which the tip stops at the target braking at that rate
     (√(2·a·d) per `period_s`): an arm that lags its command overshoots a target it comes
-    to at full speed. Within both tolerances the result is exactly the identity, which is
-    what the seed's "the motion is zero" tests; `arrived` says so.
+    to at full speed. `brake_radps2` brakes the turn so (√(2·α·θ) per `period_s`). Within
+    both tolerances the result is exactly the identity, which is what the seed's "the motion
+    is zero" tests; `arrived` says so.
     """
     p = error.translation * gain
     rot_vec = pin.log3(error.rotation) * gain
@@ -101,6 +104,9 @@ def regulator(
     if math.isfinite(brake_mps2):
         to_go = float(np.linalg.norm(error.translation))
         max_step_m = min(max_step_m, math.sqrt(2.0 * brake_mps2 * to_go) * period_s)
+    if math.isfinite(brake_radps2):
+        to_turn = float(np.linalg.norm(pin.log3(error.rotation)))
+        max_step_rad = min(max_step_rad, math.sqrt(2.0 * brake_radps2 * to_turn) * period_s)
     p_step = p * min(1.0, max_step_m / dist) if dist > 0 else p.copy()
     r_step = pin.exp3(rot_vec * min(1.0, max_step_rad / angle)) if angle > 0 else np.eye(3)
     return {"motion": pin.SE3(r_step, p_step), "arrived": False}
