@@ -2,10 +2,10 @@
 #
 # The reference agent's pick cycle (one grasp to the next, the belt at 0.10 m/s and red
 # cubes only, 0.12 m apart, so that a cube is always waiting: benchmarks/pick_cycle.py) is
-# 3.0 s (median of 9 cycles on seed 1; 2.6 to 3.2 s, once 6.0 s): one arm keeps up with a
-# red cube every 0.30 m of belt at most. Here cubes come every 0.15 m on average and 3 in 4
-# are red: a red cube every 0.20 m, every 2.0 s. specs/agent_a1.yaml alone binned 56, 40,
-# 62, 61 and 50 % of them on seeds 1-5 (53 % of 154; docs/reference-agent.md, "Two arms").
+# 3.0 s (median of 13 cycles on seed 1; 2.6 to 3.7 s): one arm keeps up with a red cube
+# every 0.30 m of belt at most. Here cubes come every 0.15 m on average and 3 in 4 are red:
+# a red cube every 0.20 m, every 2.0 s. specs/agent_a1.yaml alone binned 67, 60, 66, 61
+# and 56 % of them on seeds 1-5 (62 % of 154; docs/reference-agent.md, "Two arms").
 seed: 1
 duration_s: 60
 belt:
