@@ -57,6 +57,12 @@ def pose_error(X_current: pin.SE3, X_desired: pin.SE3) -> dict[str, pin.SE3]:
     return {"error": X_current * X_desired.inverse()}
 
 
+def stopping_step(rate: float, to_go: float, period_s: float) -> float:
+    """The most one step of `period_s` may cover with `to_go` left (metres or radians) and
+    still stop there, braking at `rate`: √(2·rate·to_go) · period_s."""
+    return math.sqrt(2.0 * rate * to_go) * period_s
+
+
 @transition_block(
     reads={"error": "pose"},
     writes={"motion": "pose", "arrived": "bool"},
@@ -103,10 +109,10 @@ def regulator(
     dist, angle = float(np.linalg.norm(p)), float(np.linalg.norm(rot_vec))
     if math.isfinite(brake_mps2):
         to_go = float(np.linalg.norm(error.translation))
-        max_step_m = min(max_step_m, math.sqrt(2.0 * brake_mps2 * to_go) * period_s)
+        max_step_m = min(max_step_m, stopping_step(brake_mps2, to_go, period_s))
     if math.isfinite(brake_radps2):
         to_turn = float(np.linalg.norm(pin.log3(error.rotation)))
-        max_step_rad = min(max_step_rad, math.sqrt(2.0 * brake_radps2 * to_turn) * period_s)
+        max_step_rad = min(max_step_rad, stopping_step(brake_radps2, to_turn, period_s))
     p_step = p * min(1.0, max_step_m / dist) if dist > 0 else p.copy()
     r_step = pin.exp3(rot_vec * min(1.0, max_step_rad / angle)) if angle > 0 else np.eye(3)
     return {"motion": pin.SE3(r_step, p_step), "arrived": False}

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from redcube.agents.a1.control import stopping_step
 from redcube.blocks import transition_block
 
 _Z = np.array([0.0, 0.0, 1.0])
@@ -383,7 +384,7 @@ def tracking_regulator(
     p = error.translation * gain
     if math.isfinite(brake_mps2):  # the feedback no faster than stops at the target
         to_go = float(np.linalg.norm(error.translation))
-        most = math.sqrt(2.0 * brake_mps2 * to_go) * period_s
+        most = stopping_step(brake_mps2, to_go, period_s)
         if float(np.linalg.norm(p)) > most:
             p *= most / float(np.linalg.norm(p))
     rot = pin.log3(error.rotation) * gain
