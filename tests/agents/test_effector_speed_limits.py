@@ -43,3 +43,19 @@ def test_a_step_too_fast_is_scaled_down_whole_and_a_slow_one_left_alone(name: st
         slow = home + direction / np.max(np.abs(direction)) * 0.5 * limits.min() * 0.001
         kept = effector.within_speed_limits(slow, home, robot, period_s=0.001, speed_share=0.8)
         assert np.array_equal(kept["theta_l"], slow)
+
+
+def test_a_frozen_robot_parameter_s_model_is_found_by_identity_and_is_its_own() -> None:
+    """The interpreter hands blocks frozen parameters (read-only mappings all the way
+    down); each one's model is kept by identity, and is the model its description builds."""
+    from redcube.runtime.compiled import frozen
+
+    reference, panda = (frozen(ROBOTS[name]) for name in ("reference", "panda"))
+    from redcube.agents.a1 import kinematics
+
+    assert arm_model(reference) is arm_model(reference)
+    assert kinematics._BY_PARAMETER[id(reference)] == (reference, arm_model(reference))
+    assert arm_model(reference) is arm_model(ROBOTS["reference"])  # the same description
+    assert arm_model(panda).nq == 7 and arm_model(reference).nq == 6
+    again = frozen(ROBOTS["reference"])  # another parameter, equal: the same model
+    assert again is not reference and arm_model(again) is arm_model(reference)

@@ -17,6 +17,7 @@ import math
 from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import eigenpy
@@ -159,13 +160,29 @@ def _cached(urdf: str, joints: tuple[str, ...], tcp: str, offset: str) -> ArmMod
     return ArmModel(urdf, joints, tcp, tcp_offset=tcp_offset)
 
 
+_BY_PARAMETER: dict[int, tuple[Mapping[str, Any], ArmModel]] = {}
+"""The model of each frozen robot parameter the interpreter hands the blocks, by identity:
+e1,1 asks for it twice in every 1 ms step, and the description's key (its URDF's path
+resolved, its TCP offset as JSON) took 6-10 us to make each time."""
+
+
 def arm_model(robot: Mapping[str, Any]) -> ArmModel:
     """The ArmModel of a robot description (the real effector's `robot` parameter: `urdf`,
     `joints`, `tcp` and `tcp_offset`, the TCP's pose in the frame `tcp` names, as a pose
     is written in a spec), built once."""
+    frozen = isinstance(robot, MappingProxyType)  # read-only all the way down: never changes
+    if frozen:
+        hit = _BY_PARAMETER.get(id(robot))
+        if hit is not None and hit[0] is robot:
+            return hit[1]
     offset = robot.get("tcp_offset")
     key = "null" if offset is None else json.dumps(_plain(offset), sort_keys=True)
-    return _cached(resolve_urdf(robot["urdf"]), tuple(robot["joints"]), robot["tcp"], key)
+    model = _cached(resolve_urdf(robot["urdf"]), tuple(robot["joints"]), robot["tcp"], key)
+    if frozen:
+        if len(_BY_PARAMETER) >= 32:
+            _BY_PARAMETER.clear()
+        _BY_PARAMETER[id(robot)] = (robot, model)  # holding it keeps its id from reuse
+    return model
 
 
 def _plain(value: Any) -> Any:
