@@ -14,6 +14,7 @@ per joint.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -23,17 +24,33 @@ from redcube.agents.a1.kinematics import arm_model
 from redcube.blocks import transition_block
 
 
+_IDENTITY = pin.SE3.Identity()
+
+
 def _is_identity(motion: pin.SE3) -> bool:
-    return not motion.translation.any() and np.array_equal(motion.rotation, _EYE3)
+    """Exactly no motion (Pinocchio compares the matrices element by element, in C++)."""
+    return bool(motion == _IDENTITY)
 
 
-_EYE3 = np.eye(3)
+_GEARS: dict[int, tuple[Mapping[str, Any], np.ndarray]] = {}
+"""The gear ratios of each frozen robot parameter, by identity, as `kinematics.arm_model`
+keeps its model: two blocks of e1,1 need them in every 1 ms step."""
 
 
 def _gears(robot: Mapping[str, Any]) -> np.ndarray:
+    frozen = isinstance(robot, MappingProxyType)  # read-only all the way down: never changes
+    if frozen:
+        hit = _GEARS.get(id(robot))
+        if hit is not None and hit[0] is robot:
+            return hit[1]
     gears = np.asarray(robot["gear_ratios"], dtype=float)
     if gears.shape != (len(robot["joints"]),) or not gears.all():
         raise ValueError("gear_ratios must be one non-zero number per joint")
+    if frozen:
+        if len(_GEARS) >= 32:
+            _GEARS.clear()
+        gears.flags.writeable = False
+        _GEARS[id(robot)] = (robot, gears)  # holding it keeps its id from reuse
     return gears
 
 
@@ -78,7 +95,8 @@ def bounded_lag(
     bounds that.
     """
     measured = np.asarray(m, dtype=float) / _gears(robot)
-    lag = np.clip(np.asarray(theta_p, dtype=float) - measured, -max_lag_rad, max_lag_rad)
+    lag = np.asarray(theta_p, dtype=float) - measured
+    np.minimum(np.maximum(lag, -max_lag_rad, out=lag), max_lag_rad, out=lag)  # np.clip's
     return {"theta_s": measured + lag}
 
 
@@ -155,7 +173,7 @@ def within_speed_limits(
     """
     arm = arm_model(robot)
     dq = np.asarray(theta_d, dtype=float) - np.asarray(theta_p, dtype=float)
-    limit = speed_share * arm.model.velocityLimit * period_s
+    limit = speed_share * arm.velocity_limit * period_s
     big = np.abs(dq) > limit
     if not big.any():
         return {"theta_l": theta_d}

@@ -67,6 +67,9 @@ class ArmModel:
         self.tcp_id = self.model.getFrameId(tcp)
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
+        self.velocity_limit = self.model.velocityLimit.copy()
+        """The joints' speed limits (rad/s), the URDF's; read once (the model's attribute is
+        a new array at every read)."""
         self.base = pin.SE3.Identity() if base is None else base
 
     @classmethod
