@@ -54,7 +54,14 @@ import pybullet as p
 
 from redcube.plant.belt import SLAT_COLORS, Belt
 from redcube.plant.config import BeltConfig, ContainerConfig
-from redcube.plant.rendering import Projection, Rect, render, render_rgbd
+from redcube.plant.rendering import (
+    Projection,
+    Rect,
+    copy_pixels,
+    paste_pixels,
+    render,
+    render_rgbd,
+)
 from redcube.plant.scene import add_container, add_floor, show_floor
 
 TIE_PX = 3e-4
@@ -310,7 +317,7 @@ def _pictures(
                         body, centre.tolist(), quat, physicsClientId=client
                     )
                 rgb, depth = render_rgbd(client, m.width, m.height, m.view, m.proj)
-                drawn.append((rgb.copy(), depth.copy()))
+                drawn.append((copy_pixels(rgb), depth.copy()))
             shaded.append(_majority(drawn) if exact else drawn[0])
     finally:
         p.disconnect(client)
@@ -332,6 +339,10 @@ def _majority(drawn: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, n
 
 
 Meshed = dict[tuple[int, int], tuple[list[Rect], tuple[Visual, ...]]]
+Posed = tuple["_Shapes", np.ndarray | None, np.ndarray | None]
+"""A body's visible shapes, and their link frames' rotations and positions now."""
+Layer = list[tuple[Rect, np.ndarray, np.ndarray]]
+"""Windows rendered: each window with its RGB and depth."""
 """For each (body, link) drawn with a mesh: its windows, and its shapes as (body, link,
 shape index, colour) to show it again once hidden."""
 
@@ -373,25 +384,36 @@ class Foreground:
         ]
         return [b for b in ids if b not in self.background]
 
-    def windows(self, bodies: list[int] | None = None) -> Windows:
+    def windows(self, bodies: list[int] | None = None, posed: dict[int, Posed] | None = None) -> Windows:
         """Windows of the image that hold every foreground pixel (of `bodies`, by default
-        all), few and small, with where each meshed link's pixels can be now."""
+        all), few and small, with where each meshed link's pixels can be now. `posed` has
+        the bodies' shapes where they are now, if the caller has them (`Foreground.posed`)."""
         meshed: Meshed = {}
         rects: list[Rect] = []
         for body in self.bodies() if bodies is None else bodies:
-            rects += self.body_windows(body, meshed)
+            rects += self.body_windows(body, meshed, None if posed is None else posed[body])
         return Windows(merge_windows(rects), meshed)
 
-    def body_windows(self, body: int, meshed: Meshed | None = None) -> list[Rect]:
+    def posed(self, body: int) -> Posed:
+        """A body's visible shapes and where their link frames are now (rotations (S, 3, 3)
+        and positions (S, 3), none for a body whose shapes' extent is unknown)."""
+        shapes = self._shapes_of(body)
+        if shapes.whole or not len(shapes.link_of):
+            return shapes, None, None
+        rot, pos = _link_frames(self.client, body, shapes)
+        return shapes, rot, pos
+
+    def body_windows(
+        self, body: int, meshed: Meshed | None = None, posed: Posed | None = None
+    ) -> list[Rect]:
         """One window per visual shape of a body that is in view; each link drawn with a
         mesh's own windows go into `meshed` too."""
-        c, m = self.client, self.m
-        shapes = self._shapes_of(body)
+        m = self.m
+        shapes, rot, pos = self.posed(body) if posed is None else posed
         if shapes.whole:
             return [(0, 0, m.width, m.height)]
-        if not len(shapes.link_of):
+        if rot is None or pos is None:
             return []
-        rot, pos = _link_frames(c, body, shapes)
         world = np.einsum("sij,skj->ski", rot, shapes.corners) + pos[:, None, :]
         eye = m.to_eye(world)
         lo, hi = eye.min(axis=1), eye.max(axis=1)
@@ -449,6 +471,16 @@ class Foreground:
         finally:
             _show(c, shown)
         return out
+
+
+def _same_pose(a: Posed, b: Posed) -> bool:
+    """The same shapes with their link frames where they were, bit for bit (a body whose
+    shapes' extent is unknown is never taken to be still: its pose is not looked at)."""
+    if a[0] is not b[0] or a[0].whole:
+        return False
+    if a[1] is None or b[1] is None or a[2] is None or b[2] is None:
+        return a[1] is None and b[1] is None
+    return bool(np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2]))
 
 
 def _hide(client: int, visuals: Sequence[Visual]) -> None:
@@ -675,6 +707,10 @@ class Compositor:
         self.frames = 0
         self.full_frames = 0
         self.windows_drawn = 0
+        self.still_reused = 0
+        """Frames that took the still bodies' pixels from an earlier frame."""
+        self._last: dict[int, Posed] = {}
+        self._still: tuple[dict[int, Posed], Layer] | None = None
 
     def frame(self) -> np.ndarray:
         """The camera's RGB frame now, (H, W, 3) uint8."""
@@ -686,13 +722,47 @@ class Compositor:
             m = self.m
             return render(self.client, m.width, m.height, m.view, m.proj)
         image = belt_frame.rgb
-        windows = self.foreground.windows()
+        fg = self.foreground
+        bodies = fg.bodies()
+        posed = {body: fg.posed(body) for body in bodies}
+        last, self._last = self._last, posed
+        still = [b for b in bodies if b in last and _same_pose(last[b], posed[b])]
+        moving = [b for b in bodies if b not in still]
+        layers = self._still_layer(still, moving, posed) if still else []
+        windows = fg.windows(moving, posed)
         self.windows_drawn += len(windows)
-        for rect, rgb, depth in self.foreground.draw(windows):
+        for rect, rgb, depth in (*layers, *fg.draw(windows)):
             u0, v0, u1, v1 = rect
-            near = depth <= belt_frame.depth(rect)
-            np.copyto(image[v0:v1, u0:u1], rgb, where=near[:, :, None])
+            paste_pixels(image[v0:v1, u0:u1], rgb, depth <= belt_frame.depth(rect))
         return image
+
+    def _still_layer(self, still: list[int], moving: list[int], posed: dict[int, Posed]) -> Layer:
+        """The bodies that have not moved since the last frame, by themselves: drawn again
+        only when that set or a pose in it changes. A body is still when its link frames are
+        where they were, bit for bit (an arm holding its pose, a cube at rest in the
+        container), so its pixels are the ones drawn then. The moving bodies' windows are
+        drawn after it with the still bodies in them: there the renderer's depth test orders
+        them as a whole frame would, and elsewhere only still bodies can have pixels."""
+        cached = self._still
+        if (
+            cached is not None
+            and len(cached[0]) == len(still)
+            and all(b in cached[0] and _same_pose(cached[0][b], posed[b]) for b in still)
+        ):
+            self.still_reused += 1
+            return cached[1]
+        c, fg = self.client, self.foreground
+        hide: list[Visual] = []
+        for body in moving:
+            count: dict[int, int] = {}
+            for shape in p.getVisualShapeData(body, physicsClientId=c):
+                k = count[shape[1]] = count.get(shape[1], -1) + 1
+                hide.append((body, shape[1], k, tuple(shape[7])))
+        windows = fg.windows(still, posed)
+        self.windows_drawn += len(windows)
+        layer = [(r, copy_pixels(rgb), depth.copy()) for r, rgb, depth in fg.draw(windows, hide)]
+        self._still = ({b: posed[b] for b in still}, layer)
+        return layer
 
 
 class SideView:
@@ -763,7 +833,7 @@ class SideView:
         for (u0, v0, u1, v1), rgb, fg_depth in layers:  # the arm first: then what is nearer
             region = depth[v0:v1, u0:u1]
             near = fg_depth <= region
-            np.copyto(image[v0:v1, u0:u1], rgb, where=near[:, :, None])
+            paste_pixels(image[v0:v1, u0:u1], rgb, near)
             np.copyto(region, fg_depth, where=near)
         return image
 
@@ -785,5 +855,5 @@ class SideView:
                 k = count[shape[1]] = count.get(shape[1], -1) + 1
                 hide.append((body, shape[1], k, tuple(shape[7])))
         layer = self.foreground.draw(self.foreground.windows([arm]), also_hidden=hide)
-        self._arm = (pose, [(rect, rgb.copy(), depth.copy()) for rect, rgb, depth in layer])
+        self._arm = (pose, [(rect, copy_pixels(rgb), depth.copy()) for rect, rgb, depth in layer])
         return self._arm[1]

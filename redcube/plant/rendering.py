@@ -50,7 +50,28 @@ def render(
     client: int, width: int, height: int, view: list[float], proj: list[float]
 ) -> np.ndarray:
     """A whole RGB frame, (H, W, 3) uint8, C-contiguous."""
-    return np.ascontiguousarray(render_rgbd(client, width, height, view, proj)[0])
+    return copy_pixels(render_rgbd(client, width, height, view, proj)[0])
+
+
+_PIXEL = np.dtype((np.void, 3))
+"""One RGB pixel as a single 3-byte item. numpy moves arrays whose last axis has 3 bytes
+one byte at a time, through strided loops: a masked copy of a 640 x 480 window took 6 ms
+that way, 0.2-0.3 ms as 3-byte items, and a copy of the renderer's RGB out of its RGBA
+2-4 ms against 1."""
+
+
+def copy_pixels(rgb: np.ndarray) -> np.ndarray:
+    """A C-contiguous copy of an RGB image (H, W, 3) uint8 whose pixels' bytes are
+    contiguous (a view into an RGBA buffer, say)."""
+    out = np.empty(rgb.shape, dtype=np.uint8)
+    out.view(_PIXEL)[..., 0] = rgb.view(_PIXEL)[..., 0]
+    return out
+
+
+def paste_pixels(dst: np.ndarray, src: np.ndarray, where: np.ndarray) -> None:
+    """`dst[where] = src[where]` for RGB images (H, W, 3) uint8 and a mask (H, W): what
+    `np.copyto(dst, src, where=where[:, :, None])` does, pixel by pixel."""
+    np.copyto(dst.view(_PIXEL)[..., 0], src.view(_PIXEL)[..., 0], where=where)
 
 
 class Projection:

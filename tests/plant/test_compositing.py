@@ -428,3 +428,57 @@ def test_mesh_bounds_read_obj_and_both_kinds_of_stl(tmp_path) -> None:
     dae.write_text("<COLLADA/>")
     assert mesh_bounds(str(dae)) is None  # unknown: the shape is drawn in any window
     assert mesh_bounds(str(tmp_path / "missing.obj")) is None
+
+
+ARM_OVER_BELT = (1.9767, -1.4613, 1.8507, -1.9602, -1.5708, 0.4059)
+"""Joint angles putting the TCP over the belt in the middle of the camera's view, pointing
+down, its wrist 0.2 m under the lens."""
+
+
+def test_bodies_that_hold_still_are_drawn_once_and_the_frames_stay_exact(make_cell) -> None:
+    """The arm goes over the belt and holds still there while cubes ride under it and past
+    it; one of its links changes colour while it holds; then it moves away. The still arm's
+    pixels are taken from an earlier frame (the cache is used), and every frame is still
+    the full render's."""
+    scenario = Scenario.model_validate(
+        {
+            "seed": 5,
+            "duration_s": 4.0,
+            "cubes": {"sizes_m": (0.06, 0.03), "spacing_m": (0.09, 0.09), "colors": (RED,)},
+        }
+    )
+    cells = [
+        make_cell(scenario, CellConfig.model_validate({"camera": {"render": mode}}))
+        for mode in ("composited", "full")
+    ]
+    compositor = cells[0].camera._compositor
+    differing, cube_pixels = [], 0
+
+    def frames() -> None:
+        nonlocal cube_pixels
+        composited, full = (cell.camera.frame() for cell in cells)
+        differing.append(int(np.any(composited != full, axis=2).sum()))
+        cube_pixels += int(RedRange().mask(full).sum() // 255)
+
+    for cell in cells:
+        arm = cell.arm
+        cell.apply_effector((np.array(ARM_OVER_BELT) - arm.q_cmd) * arm.gear, arm.max_opening)
+    for tick in range(3000):
+        if tick == 1800:  # a colour change of a still body is drawn at once
+            for cell in cells:
+                p.changeVisualShape(
+                    cell.arm.body, 6, rgbaColor=(0.9, 0.6, 0.1, 1.0), physicsClientId=cell.client
+                )
+        if tick == 2400:
+            for cell in cells:
+                arm = cell.arm
+                cell.apply_effector(
+                    (np.array(cell.config.arm.home_q) - arm.q_cmd) * arm.gear, arm.max_opening
+                )
+        for cell in cells:
+            cell.step()
+        if tick % 40 == 0:
+            frames()
+    assert max(differing) <= MAX_DIFFERING_PIXELS
+    assert cube_pixels > 0  # cubes rode through the view
+    assert compositor.still_reused >= 20  # the still arm was drawn once, not every frame
