@@ -458,7 +458,7 @@ class Foreground:
                 away = [
                     visual
                     for link_rects, restore in meshed.values()
-                    if not any(_overlap(rect, r) for r in link_rects)
+                    if not any(_overlap(rect, r) for r in link_rects) and _one_colour(restore)
                     for visual in restore
                 ]
                 _hide(c, away)
@@ -481,6 +481,16 @@ def _same_pose(a: Posed, b: Posed) -> bool:
     if a[1] is None or b[1] is None or a[2] is None or b[2] is None:
         return a[1] is None and b[1] is None
     return bool(np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2]))
+
+
+def _one_colour(visuals: Sequence[Visual]) -> bool:
+    """Whether a link's shapes share one colour, so that it can be hidden (`_hide`) and
+    shown again shape by shape (`_show`) without a doubt. PyBullet renders a colour given
+    to one shape of a link (`shapeIndex`) on that shape alone, but can read it back as
+    every shape's colour, and what it reads back is what a link is shown again in: the
+    reference arm's shoulder links, of two colours, came out in one after their shapes had
+    been hidden one by one (a frame 39 pixels off the full render's)."""
+    return all(v[3] == visuals[0][3] for v in visuals)
 
 
 def _hide(client: int, visuals: Sequence[Visual]) -> None:
@@ -513,6 +523,9 @@ class _Shapes:
     meshed: tuple[tuple[int, tuple[Visual, ...]], ...] = ()
     """The links with a mesh among their visible shapes, each with all its shapes as
     (body, link, shape index, colour)."""
+    hideable: bool = True
+    """Whether every link's shapes share one colour (`_one_colour`): the body can be hidden
+    and shown again."""
 
     @staticmethod
     def of(client: int, body: int, data: tuple) -> _Shapes:
@@ -540,7 +553,7 @@ class _Shapes:
                 continue  # the renderer skips invisible shapes
             box = _extent(kind, dims, shape[4])
             if box is None:
-                return _Shapes(True, (), np.zeros(0, int), np.zeros((0, 8, 3)), None)
+                return _Shapes(True, (), np.zeros(0, int), np.zeros((0, 8, 3)), None, (), False)
             centre, half = box
             rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
             if link not in links:
@@ -558,6 +571,7 @@ class _Shapes:
             np.array(corners).reshape(-1, 8, 3),
             base_offset,
             tuple((link, tuple(in_link[link])) for link in meshed),
+            all(_one_colour(shapes) for shapes in in_link.values()),
         )
 
 
@@ -728,6 +742,8 @@ class Compositor:
         last, self._last = self._last, posed
         still = [b for b in bodies if b in last and _same_pose(last[b], posed[b])]
         moving = [b for b in bodies if b not in still]
+        if not all(posed[b][0].hideable for b in moving):
+            still, moving = [], bodies  # a body that cannot be hidden: no still layer
         layers = self._still_layer(still, moving, posed) if still else []
         windows = fg.windows(moving, posed)
         self.windows_drawn += len(windows)
@@ -825,7 +841,11 @@ class SideView:
         depth.reshape(-1)[self._index] = self.depth.reshape(3, -1)[which, self._index]
         fg = self.foreground
         others = fg.bodies()
-        if self.arm is not None and self.arm in others:
+        if (
+            self.arm is not None
+            and self.arm in others
+            and all(fg._shapes_of(b).hideable for b in others if b != self.arm)
+        ):
             others.remove(self.arm)
             layers = [*self._arm_layer(others), *fg.draw(fg.windows(others))]
         else:

@@ -482,3 +482,46 @@ def test_bodies_that_hold_still_are_drawn_once_and_the_frames_stay_exact(make_ce
     assert max(differing) <= MAX_DIFFERING_PIXELS
     assert cube_pixels > 0  # cubes rode through the view
     assert compositor.still_reused >= 20  # the still arm was drawn once, not every frame
+
+
+def test_a_still_cube_while_the_arm_of_two_coloured_links_moves(make_cell) -> None:
+    """A cube at rest in the container (still) while the arm, whose shoulder links have
+    shapes of two colours, swings across the view: every frame is the full render's, and
+    the arm's colours read back as they were (PyBullet can read back a colour given to one
+    shape of a link as all its shapes': a link of two colours is never hidden)."""
+    camera = {"width": 333, "height": 250, "pose": CONTAINER_VIEW}
+    scenario = Scenario.model_validate(
+        {"duration_s": 0.001, "cubes": {"sizes_m": (0.05,), "colors": (RED,)}}
+    )
+    cells = [
+        make_cell(scenario, CellConfig.model_validate({"camera": {**camera, "render": mode}}))
+        for mode in ("composited", "full")
+    ]
+
+    def colours(cell: ConveyorCell) -> list[tuple[float, ...]]:
+        data = p.getVisualShapeData(cell.arm.body, physicsClientId=cell.client)
+        return [tuple(shape[7]) for shape in data]
+
+    before = colours(cells[0])
+    assert len({c for c in before}) > 1  # the arm has shapes of more than one colour
+    for cell in cells:
+        for _ in range(100):
+            cell.step()
+        p.resetBasePositionAndOrientation(
+            cell.scorer.body_of(0), (0.35, -0.15, 0.05), (0, 0, 0, 1), physicsClientId=cell.client
+        )
+        for _ in range(600):  # the cube comes to rest in the container
+            cell.step()
+        arm = cell.arm
+        swing = np.array(arm.cfg.home_q) + np.array([-1.0, 0.3, -0.4, 0.0, 0.0, 0.0])
+        cell.apply_effector((swing - arm.q_cmd) * arm.gear, arm.max_opening)
+    differing = []
+    for tick in range(1500):
+        for cell in cells:
+            cell.step()
+        if tick % 40 == 0:
+            composited, full = (cell.camera.frame() for cell in cells)
+            differing.append(int(np.any(composited != full, axis=2).sum()))
+    assert max(differing) <= MAX_DIFFERING_PIXELS
+    assert colours(cells[0]) == before
+    assert cells[0].cubes[0].outcome == "binned"
