@@ -384,7 +384,9 @@ class Foreground:
         ]
         return [b for b in ids if b not in self.background]
 
-    def windows(self, bodies: list[int] | None = None, posed: dict[int, Posed] | None = None) -> Windows:
+    def windows(
+        self, bodies: list[int] | None = None, posed: dict[int, Posed] | None = None
+    ) -> Windows:
         """Windows of the image that hold every foreground pixel (of `bodies`, by default
         all), few and small, with where each meshed link's pixels can be now. `posed` has
         the bodies' shapes where they are now, if the caller has them (`Foreground.posed`)."""

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from redcube.plant import ConveyorCell
 from redcube.agents.a1.kinematics import ArmModel
+from redcube.plant import ConveyorCell
 
 DT = 0.001
 DOWN = np.diag([1.0, -1.0, -1.0])

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 
+from redcube.agents.a1.kinematics import ArmModel
 from redcube.plant import CellConfig
 from redcube.plant.arm import joint_map, link_index
-from redcube.agents.a1.kinematics import ArmModel
 
 
 def _pybullet_frame(cell, q: np.ndarray, opening: float) -> tuple[np.ndarray, np.ndarray]:

@@ -23,7 +23,6 @@ import pinocchio as pin
 from redcube.agents.a1.kinematics import arm_model
 from redcube.blocks import transition_block
 
-
 _IDENTITY = pin.SE3.Identity()
 
 
