@@ -271,17 +271,42 @@ CONTAINER_VIEW = {"xyz": (0.30, 0.40, 0.75), "rpy": (math.pi, 0.45, math.pi / 2)
 the belt's end (where slats leave and come back) and the arm's base are in view."""
 
 
-def test_a_cube_falling_into_the_container_on_a_stopping_belt_odd_image_size(make_cell):
-    """A pose that sees the container, an image of 333 x 250, a cube dropped into the
-    container from above (in the air, then behind its walls), the belt stopping."""
+def _in_lockstep(
+    cells: list[ConveyorCell], ticks: int, before: Any = None
+) -> tuple[list[int], int]:
+    """Step the composited and the full cell together for `ticks` ms (calling `before(tick)`
+    first, if given), comparing their frames every 40 ms: the pixels that differ in each
+    frame, and the red pixels seen in all."""
+    differing, red = [], 0
+    for tick in range(ticks):
+        if before is not None:
+            before(tick)
+        for cell in cells:
+            cell.step()
+        if tick % 40 == 0:
+            composited, full = (cell.camera.frame() for cell in cells)
+            differing.append(int(np.any(composited != full, axis=2).sum()))
+            red += int(RedRange().mask(full).sum() // 255)
+    return differing, red
+
+
+def _container_view_twins(make_cell) -> list[ConveyorCell]:
+    """A compositing cell and a full-render one, 333 x 250 from `CONTAINER_VIEW`, with one
+    red 5 cm cube."""
     camera = {"width": 333, "height": 250, "pose": CONTAINER_VIEW}
     scenario = Scenario.model_validate(
         {"duration_s": 0.001, "cubes": {"sizes_m": (0.05,), "colors": (RED,)}}
     )
-    cells = [
+    return [
         make_cell(scenario, CellConfig.model_validate({"camera": {**camera, "render": mode}}))
         for mode in ("composited", "full")
     ]
+
+
+def test_a_cube_falling_into_the_container_on_a_stopping_belt_odd_image_size(make_cell):
+    """A pose that sees the container, an image of 333 x 250, a cube dropped into the
+    container from above (in the air, then behind its walls), the belt stopping."""
+    cells = _container_view_twins(make_cell)
     assert cells[0].camera.render_mode == "composited"
     speeds = [*np.linspace(0.08, 0.0, 200), *[0.0] * 600, *np.linspace(0.0, 0.06, 300)]
     for cell in cells:
@@ -295,14 +320,7 @@ def test_a_cube_falling_into_the_container_on_a_stopping_belt_odd_image_size(mak
             p.getQuaternionFromEuler((0.3, 0.2, 0.5)),
             physicsClientId=cell.client,
         )
-    differing, cube_pixels = [], 0
-    for tick in range(1400):
-        for cell in cells:
-            cell.step()
-        if tick % 40 == 0:
-            composited, full = (cell.camera.frame() for cell in cells)
-            differing.append(int(np.any(composited != full, axis=2).sum()))
-            cube_pixels += int(RedRange().mask(full).sum() // 255)
+    differing, cube_pixels = _in_lockstep(cells, 1400)
     assert max(differing) <= MAX_DIFFERING_PIXELS
     assert cube_pixels > 0  # the cube was in view
     assert cells[0].camera._compositor.picture.belt_pixels > 10_000  # and the belt
@@ -452,18 +470,8 @@ def test_bodies_that_hold_still_are_drawn_once_and_the_frames_stay_exact(make_ce
         for mode in ("composited", "full")
     ]
     compositor = cells[0].camera._compositor
-    differing, cube_pixels = [], 0
 
-    def frames() -> None:
-        nonlocal cube_pixels
-        composited, full = (cell.camera.frame() for cell in cells)
-        differing.append(int(np.any(composited != full, axis=2).sum()))
-        cube_pixels += int(RedRange().mask(full).sum() // 255)
-
-    for cell in cells:
-        arm = cell.arm
-        cell.apply_effector((np.array(ARM_OVER_BELT) - arm.q_cmd) * arm.gear, arm.max_opening)
-    for tick in range(3000):
+    def events(tick: int) -> None:
         if tick == 1800:  # a colour change of a still body is drawn at once
             for cell in cells:
                 p.changeVisualShape(
@@ -475,10 +483,11 @@ def test_bodies_that_hold_still_are_drawn_once_and_the_frames_stay_exact(make_ce
                 cell.apply_effector(
                     (np.array(cell.config.arm.home_q) - arm.q_cmd) * arm.gear, arm.max_opening
                 )
-        for cell in cells:
-            cell.step()
-        if tick % 40 == 0:
-            frames()
+
+    for cell in cells:
+        arm = cell.arm
+        cell.apply_effector((np.array(ARM_OVER_BELT) - arm.q_cmd) * arm.gear, arm.max_opening)
+    differing, cube_pixels = _in_lockstep(cells, 3000, events)
     assert max(differing) <= MAX_DIFFERING_PIXELS
     assert cube_pixels > 0  # cubes rode through the view
     assert compositor.still_reused >= 20  # the still arm was drawn once, not every frame
@@ -489,14 +498,7 @@ def test_a_still_cube_while_the_arm_of_two_coloured_links_moves(make_cell) -> No
     shapes of two colours, swings across the view: every frame is the full render's, and
     the arm's colours read back as they were (PyBullet can read back a colour given to one
     shape of a link as all its shapes': a link of two colours is never hidden)."""
-    camera = {"width": 333, "height": 250, "pose": CONTAINER_VIEW}
-    scenario = Scenario.model_validate(
-        {"duration_s": 0.001, "cubes": {"sizes_m": (0.05,), "colors": (RED,)}}
-    )
-    cells = [
-        make_cell(scenario, CellConfig.model_validate({"camera": {**camera, "render": mode}}))
-        for mode in ("composited", "full")
-    ]
+    cells = _container_view_twins(make_cell)
 
     def colours(cell: ConveyorCell) -> list[tuple[float, ...]]:
         data = p.getVisualShapeData(cell.arm.body, physicsClientId=cell.client)
@@ -515,13 +517,7 @@ def test_a_still_cube_while_the_arm_of_two_coloured_links_moves(make_cell) -> No
         arm = cell.arm
         swing = np.array(arm.cfg.home_q) + np.array([-1.0, 0.3, -0.4, 0.0, 0.0, 0.0])
         cell.apply_effector((swing - arm.q_cmd) * arm.gear, arm.max_opening)
-    differing = []
-    for tick in range(1500):
-        for cell in cells:
-            cell.step()
-        if tick % 40 == 0:
-            composited, full = (cell.camera.frame() for cell in cells)
-            differing.append(int(np.any(composited != full, axis=2).sum()))
+    differing, _ = _in_lockstep(cells, 1500)
     assert max(differing) <= MAX_DIFFERING_PIXELS
     assert colours(cells[0]) == before
     assert cells[0].cubes[0].outcome == "binned"
