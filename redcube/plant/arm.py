@@ -16,6 +16,8 @@ joints' upper limits.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pybullet as p
 
@@ -126,7 +128,7 @@ class Arm:
     def command(self, m_dp: np.ndarray, w_e: float) -> None:
         """Queue motor increments (summed until the next step) and the latest opening."""
         m_dp = np.asarray(m_dp, dtype=float).reshape(self.nq)
-        if not np.all(np.isfinite(m_dp)) or not np.isfinite(w_e):
+        if not math.isfinite(w_e) or not np.isfinite(m_dp).all():
             raise ValueError("effector command must be finite")
         if m_dp.any():
             self._pending += m_dp

@@ -73,3 +73,23 @@ def test_non_finite_command_is_refused(make_cell) -> None:
     cell = make_cell(QUIET)
     with pytest.raises(ValueError):
         cell.apply_effector(np.array([np.nan, 0, 0, 0, 0, 0]), 0.05)
+
+
+@pytest.mark.parametrize(
+    "m_dp, w_e",
+    [
+        ([0.0, 0.0, float("nan"), 0.0, 0.0, 0.0], 0.05),
+        ([0.0, float("inf"), 0.0, 0.0, 0.0, 0.0], 0.05),
+        ([0.0] * 6, float("nan")),
+        ([0.0] * 6, float("-inf")),
+    ],
+)
+def test_a_command_that_is_not_finite_is_refused_and_changes_nothing(make_cell, m_dp, w_e):
+    cell = make_cell(QUIET)
+    before = cell.read_effector()["m_c"]
+    with pytest.raises(ValueError, match="must be finite"):
+        cell.apply_effector(np.array(m_dp), w_e)
+    cell.apply_effector(np.zeros(6), 0.05)  # a finite one is taken
+    for _ in range(50):
+        cell.step()
+    assert np.allclose(cell.read_effector()["m_c"], before, atol=1e-3)
