@@ -339,12 +339,12 @@ def _majority(drawn: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, n
 
 
 Meshed = dict[tuple[int, int], tuple[list[Rect], tuple[Visual, ...]]]
+"""For each (body, link) drawn with a mesh: its windows, and its shapes as (body, link,
+shape index, colour) to show it again once hidden."""
 Posed = tuple["_Shapes", np.ndarray | None, np.ndarray | None]
 """A body's visible shapes, and their link frames' rotations and positions now."""
 Layer = list[tuple[Rect, np.ndarray, np.ndarray]]
 """Windows rendered: each window with its RGB and depth."""
-"""For each (body, link) drawn with a mesh: its windows, and its shapes as (body, link,
-shape index, colour) to show it again once hidden."""
 
 
 class Windows(list[Rect]):
@@ -493,6 +493,18 @@ def _one_colour(visuals: Sequence[Visual]) -> bool:
     reference arm's shoulder links, of two colours, came out in one after their shapes had
     been hidden one by one (a frame 39 pixels off the full render's)."""
     return all(v[3] == visuals[0][3] for v in visuals)
+
+
+def _visuals(client: int, bodies: Sequence[int]) -> list[Visual]:
+    """Every visual shape of the bodies as (body, link, shape index, colour): what `_hide`
+    hides and `_show` shows again."""
+    out: list[Visual] = []
+    for body in bodies:
+        count: dict[int, int] = {}
+        for shape in p.getVisualShapeData(body, physicsClientId=client):
+            k = count[shape[1]] = count.get(shape[1], -1) + 1
+            out.append((body, shape[1], k, tuple(shape[7])))
+    return out
 
 
 def _hide(client: int, visuals: Sequence[Visual]) -> None:
@@ -769,16 +781,11 @@ class Compositor:
         ):
             self.still_reused += 1
             return cached[1]
-        c, fg = self.client, self.foreground
-        hide: list[Visual] = []
-        for body in moving:
-            count: dict[int, int] = {}
-            for shape in p.getVisualShapeData(body, physicsClientId=c):
-                k = count[shape[1]] = count.get(shape[1], -1) + 1
-                hide.append((body, shape[1], k, tuple(shape[7])))
+        fg = self.foreground
         windows = fg.windows(still, posed)
         self.windows_drawn += len(windows)
-        layer = [(r, copy_pixels(rgb), depth.copy()) for r, rgb, depth in fg.draw(windows, hide)]
+        drawn = fg.draw(windows, _visuals(self.client, moving))
+        layer = [(r, copy_pixels(rgb), depth.copy()) for r, rgb, depth in drawn]
         self._still = ({b: posed[b] for b in still}, layer)
         return layer
 
@@ -870,12 +877,8 @@ class SideView:
         pose = np.array([v for s in states for v in (*s[4], *s[5])], dtype=float)
         if self._arm is not None and np.abs(self._arm[0] - pose).max() < ARM_STILL_M:
             return self._arm[1]
-        hide = []
-        for body in others:
-            count: dict[int, int] = {}
-            for shape in p.getVisualShapeData(body, physicsClientId=c):
-                k = count[shape[1]] = count.get(shape[1], -1) + 1
-                hide.append((body, shape[1], k, tuple(shape[7])))
-        layer = self.foreground.draw(self.foreground.windows([arm]), also_hidden=hide)
+        layer = self.foreground.draw(
+            self.foreground.windows([arm]), also_hidden=_visuals(c, others)
+        )
         self._arm = (pose, [(rect, copy_pixels(rgb), depth.copy()) for rect, rgb, depth in layer])
         return self._arm[1]
