@@ -100,10 +100,34 @@ def _differences(a: dict, b: dict) -> list[str]:
     return out
 
 
-def breakdown(seconds: float | None) -> tuple[float, dict[str, float]]:
-    """Milliseconds per simulated second of each part of a composited run."""
-    sim, parts, _ = profiled(lambda progress: end_to_end("composited", seconds, progress=progress))
-    return sim, parts
+SLOW_FRAME_S = 0.030
+"""A composited frame slower than this is counted apart: the frames of each grasp, with the
+arm close to the lens (docs/plant.md, "On a slower machine")."""
+
+
+def breakdown(seconds: float | None) -> tuple[float, dict[str, float], list[float]]:
+    """Milliseconds per simulated second of each part of a composited run, and the wall
+    time of each of its composited camera frames (s)."""
+    from redcube.plant.compositing import Compositor
+
+    frame = Compositor.frame
+    times: list[float] = []
+
+    def timed(self: Compositor) -> Any:
+        t0 = time.perf_counter()
+        try:
+            return frame(self)
+        finally:
+            times.append(time.perf_counter() - t0)
+
+    Compositor.frame = timed  # type: ignore[method-assign]
+    try:
+        sim, parts, _ = profiled(
+            lambda progress: end_to_end("composited", seconds, progress=progress)
+        )
+    finally:
+        Compositor.frame = frame  # type: ignore[method-assign]
+    return sim, parts, times
 
 
 def main() -> None:
@@ -202,13 +226,21 @@ def main() -> None:
             f"camera: {camera['render']}, {camera['frames']} frames, {camera['full_frames']} rendered whole"
         )
 
-    sim, parts = breakdown(args.seconds)
+    sim, parts, frames = breakdown(args.seconds)
     print(
         f"\nwhat a simulated second of the composited run costs (ms, wall clock; one profiled run, {sim:.1f} s):"
     )
     for key, value in sorted(parts.items(), key=lambda kv: -kv[1]):
         print(f"  {key:44s} {value:7.1f}")
     print(f"  {'all':44s} {sum(parts.values()):7.1f}")
+    slow = [t for t in frames if t > SLOW_FRAME_S]
+    if frames:
+        print(
+            f"camera frames: {len(frames)}, median {statistics.median(frames) * 1e3:.2f} ms; "
+            f"{len(slow)} over {SLOW_FRAME_S * 1e3:.0f} ms (the arm close to the lens) cost "
+            f"{sum(slow) / sim * 1e3:.1f} ms a simulated second of the camera's "
+            f"{sum(frames) / sim * 1e3:.1f}"
+        )
 
 
 if __name__ == "__main__":
