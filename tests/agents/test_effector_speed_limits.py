@@ -54,8 +54,24 @@ def test_a_frozen_robot_parameter_s_model_is_found_by_identity_and_is_its_own() 
     from redcube.agents.a1 import kinematics
 
     assert arm_model(reference) is arm_model(reference)
-    assert kinematics._BY_PARAMETER[id(reference)] == (reference, arm_model(reference))
+    assert kinematics._MODELS._kept[id(reference)] == (reference, arm_model(reference))
     assert arm_model(reference) is arm_model(ROBOTS["reference"])  # the same description
     assert arm_model(panda).nq == 7 and arm_model(reference).nq == 6
     again = frozen(ROBOTS["reference"])  # another parameter, equal: the same model
     assert again is not reference and arm_model(again) is arm_model(reference)
+
+
+def test_gear_ratios_are_kept_by_identity_for_a_frozen_parameter_and_still_checked() -> None:
+    """`ByParameter`: a frozen description's gear ratios made once (read-only, shared), a
+    plain mapping's made again each time, and a bad one refused either way."""
+    from redcube.runtime.compiled import frozen
+
+    reference = frozen(ROBOTS["reference"])
+    kept = effector._gears(reference)
+    assert kept is effector._gears(reference) and not kept.flags.writeable
+    plain = dict(ROBOTS["reference"])
+    assert effector._gears(plain) is not effector._gears(plain)
+    assert np.array_equal(effector._gears(plain), kept)
+    for bad in ({**plain, "gear_ratios": [100] * 5}, {**plain, "gear_ratios": [100] * 5 + [0]}):
+        with pytest.raises(ValueError, match="one non-zero number per joint"):
+            effector._gears(frozen(bad))

@@ -100,18 +100,15 @@ def regulator(
     is zero" tests; `arrived` says so.
     """
     p = error.translation * gain
-    rot_vec = pin.log3(error.rotation) * gain
-    if (
-        float(np.linalg.norm(error.translation)) <= tolerance_m
-        and float(np.linalg.norm(pin.log3(error.rotation))) <= tolerance_rad
-    ):
+    turn = pin.log3(error.rotation)
+    rot_vec = turn * gain
+    to_go, to_turn = float(np.linalg.norm(error.translation)), float(np.linalg.norm(turn))
+    if to_go <= tolerance_m and to_turn <= tolerance_rad:
         return {"motion": pin.SE3.Identity(), "arrived": True}
     dist, angle = float(np.linalg.norm(p)), float(np.linalg.norm(rot_vec))
     if math.isfinite(brake_mps2):
-        to_go = float(np.linalg.norm(error.translation))
         max_step_m = min(max_step_m, stopping_step(brake_mps2, to_go, period_s))
     if math.isfinite(brake_radps2):
-        to_turn = float(np.linalg.norm(pin.log3(error.rotation)))
         max_step_rad = min(max_step_rad, stopping_step(brake_radps2, to_turn, period_s))
     p_step = p * min(1.0, max_step_m / dist) if dist > 0 else p.copy()
     r_step = pin.exp3(rot_vec * min(1.0, max_step_rad / angle)) if angle > 0 else np.eye(3)

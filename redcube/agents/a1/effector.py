@@ -14,13 +14,12 @@ per joint.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from redcube.agents.a1.kinematics import arm_model
+from redcube.agents.a1.kinematics import ByParameter, arm_model
 from redcube.blocks import transition_block
 
 _IDENTITY = pin.SE3.Identity()
@@ -31,26 +30,16 @@ def _is_identity(motion: pin.SE3) -> bool:
     return bool(motion == _IDENTITY)
 
 
-_GEARS: dict[int, tuple[Mapping[str, Any], np.ndarray]] = {}
-"""The gear ratios of each frozen robot parameter, by identity, as `kinematics.arm_model`
-keeps its model: two blocks of e1,1 need them in every 1 ms step."""
-
-
-def _gears(robot: Mapping[str, Any]) -> np.ndarray:
-    frozen = isinstance(robot, MappingProxyType)  # read-only all the way down: never changes
-    if frozen:
-        hit = _GEARS.get(id(robot))
-        if hit is not None and hit[0] is robot:
-            return hit[1]
+def _gear_array(robot: Mapping[str, Any]) -> np.ndarray:
     gears = np.asarray(robot["gear_ratios"], dtype=float)
     if gears.shape != (len(robot["joints"]),) or not gears.all():
         raise ValueError("gear_ratios must be one non-zero number per joint")
-    if frozen:
-        if len(_GEARS) >= 32:
-            _GEARS.clear()
-        gears.flags.writeable = False
-        _GEARS[id(robot)] = (robot, gears)  # holding it keeps its id from reuse
+    gears.flags.writeable = False  # kept and shared (ByParameter)
     return gears
+
+
+_gears = ByParameter(_gear_array)
+"""The gear ratios of a robot description: two blocks of e1,1 need them every 1 ms."""
 
 
 @transition_block(

@@ -14,17 +14,19 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from functools import lru_cache
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 import eigenpy
 import numpy as np
 import pinocchio as pin
 
 from redcube.plant.config import resolve_urdf
+
+T = TypeVar("T")
 
 
 class ArmModel:
@@ -163,29 +165,45 @@ def _cached(urdf: str, joints: tuple[str, ...], tcp: str, offset: str) -> ArmMod
     return ArmModel(urdf, joints, tcp, tcp_offset=tcp_offset)
 
 
-_BY_PARAMETER: dict[int, tuple[Mapping[str, Any], ArmModel]] = {}
-"""The model of each frozen robot parameter the interpreter hands the blocks, by identity:
-e1,1 asks for it twice in every 1 ms step, and the description's key (its URDF's path
-resolved, its TCP offset as JSON) took 6-10 us to make each time."""
+class ByParameter(Generic[T]):
+    """What a block makes of a robot description, made once per description: kept by the
+    identity of a frozen one (the read-only mapping the interpreter hands the blocks, which
+    never changes), so that e1,1's blocks, called every 1 ms, do not make it again (the
+    model's key alone, its URDF's path resolved and its TCP offset as JSON, took 6-10 us).
+    Any other mapping is made from afresh."""
+
+    def __init__(self, make: Callable[[Mapping[str, Any]], T]) -> None:
+        self._make = make
+        self._kept: dict[int, tuple[Mapping[str, Any], T]] = {}
+
+    def __call__(self, robot: Mapping[str, Any]) -> T:
+        frozen = isinstance(robot, MappingProxyType)  # read-only all the way down
+        if frozen:
+            hit = self._kept.get(id(robot))
+            if hit is not None and hit[0] is robot:
+                return hit[1]
+        value = self._make(robot)
+        if frozen:
+            if len(self._kept) >= 32:
+                self._kept.clear()
+            self._kept[id(robot)] = (robot, value)  # holding it keeps its id from reuse
+        return value
+
+
+def _model_of(robot: Mapping[str, Any]) -> ArmModel:
+    offset = robot.get("tcp_offset")
+    key = "null" if offset is None else json.dumps(_plain(offset), sort_keys=True)
+    return _cached(resolve_urdf(robot["urdf"]), tuple(robot["joints"]), robot["tcp"], key)
+
+
+_MODELS = ByParameter(_model_of)
 
 
 def arm_model(robot: Mapping[str, Any]) -> ArmModel:
     """The ArmModel of a robot description (the real effector's `robot` parameter: `urdf`,
     `joints`, `tcp` and `tcp_offset`, the TCP's pose in the frame `tcp` names, as a pose
     is written in a spec), built once."""
-    frozen = isinstance(robot, MappingProxyType)  # read-only all the way down: never changes
-    if frozen:
-        hit = _BY_PARAMETER.get(id(robot))
-        if hit is not None and hit[0] is robot:
-            return hit[1]
-    offset = robot.get("tcp_offset")
-    key = "null" if offset is None else json.dumps(_plain(offset), sort_keys=True)
-    model = _cached(resolve_urdf(robot["urdf"]), tuple(robot["joints"]), robot["tcp"], key)
-    if frozen:
-        if len(_BY_PARAMETER) >= 32:
-            _BY_PARAMETER.clear()
-        _BY_PARAMETER[id(robot)] = (robot, model)  # holding it keeps its id from reuse
-    return model
+    return _MODELS(robot)
 
 
 def _plain(value: Any) -> Any:

@@ -385,8 +385,9 @@ def tracking_regulator(
     if math.isfinite(brake_mps2):  # the feedback no faster than stops at the target
         to_go = float(np.linalg.norm(error.translation))
         most = stopping_step(brake_mps2, to_go, period_s)
-        if float(np.linalg.norm(p)) > most:
-            p *= most / float(np.linalg.norm(p))
+        size = float(np.linalg.norm(p))
+        if size > most:
+            p *= most / size
     rot = pin.log3(error.rotation) * gain
     ff = X_0E.rotation.T @ (np.asarray(v, dtype=float) * period_s)
     step = p + ff
